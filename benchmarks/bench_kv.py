@@ -1,6 +1,6 @@
 """Benchmark: a 10 000-speed x 10-harmonic Kv curve against a plain per-speed direct solve.
 
-    python benchmarks/bench_kv.py [--speeds 10000] [--harmonics 10] [--repeat 5]
+    python benchmarks/bench_kv.py [--speeds 10000] [--harmonics 10] [--repeat 10]
 
 1. Vectorized (this package): one complex-mode decomposition, then the mesh force phasors of
    all speeds x harmonics in one broadcast and the exact max/min of every waveform
@@ -59,7 +59,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--speeds", type=int, default=10000)
     ap.add_argument("--harmonics", type=int, default=10)
-    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--repeat", type=int, default=10)
     args = ap.parse_args()
     s = hm.load_scenario("seed")
     order = np.arange(1, args.harmonics + 1)

@@ -8,8 +8,13 @@
 2. Reference: solve_ivp DOP853 at rtol 1e-9 on the same equations of motion
    M X'' + Cs X' + Ks X = -Fn h + T_m e_m - T_L e_L (same mesh force law, same controller,
    same start state), written with numpy/math as a fair baseline.
-3. Baseline at matched accuracy: solve_ivp RK45 (and LSODA) with the loosest rtol whose Kv
-   envelope (max Fn / F_n_bar per mesh cycle) is as close to the reference as Exudyn's is.
+3. Baseline at matched accuracy: solve_ivp RK45, DOP853 and LSODA, each with the loosest rtol
+   of a 1-2-5 grid whose Kv envelope (max Fn / F_n_bar per mesh cycle) is as close to the
+   reference as Exudyn's is.
+4. Exudyn's floor: the same drive with the mesh reduced to its mean stiffness and damping
+   (constant k h h^T, c h h^T matrices, no user function, no LTE): the cost per step of the
+   bodies, bearings, shafts, drive, sensors and integrator alone, times the run-up's steps. It
+   bounds the speed-up any mesh connector could reach (see the README).
 
 The speed-up is the baseline's wall time over Exudyn's. Prints a small table (markdown).
 """
@@ -25,16 +30,19 @@ from scipy.integrate import solve_ivp
 
 import hypoid_mbs as hm
 from hypoid_mbs.mesh.excitation import mesh_excitation
-from hypoid_mbs.model.linear_model import TL, TM, TP
+from hypoid_mbs.model.linear_model import TG, TL, TM, TP
+from hypoid_mbs.solvers.multibody.builder import _sparse, build_multibody
 from hypoid_mbs.solvers.multibody.drive import (
     SpeedProfile,
     design_mean_weights,
     design_speed_controller,
 )
+from hypoid_mbs.solvers.multibody.integration import add_sensors, integrate
 from hypoid_mbs.solvers.multibody.mesh_force import MeshForceLaw, scalar_force
 from hypoid_mbs.solvers.multibody.simulate import kv_envelope
 
-RTOLS = (1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 3e-6, 1e-6)
+RTOLS = (1e-3, 5e-4, 2e-4, 1e-4, 5e-5, 2e-5, 1e-5, 5e-6, 2e-6, 1e-6)
+FLOOR_STEPS = 20000
 
 
 def baseline_rhs(scenario, profile: SpeedProfile):
@@ -90,12 +98,34 @@ def run_ivp(rhs, y0, t_end, t_eval, method, rtol):
     return sol.y[:10].T, sol.y[10:].T, wall, sol.nfev
 
 
+def floor_per_step(scenario, rpm: float, dt: float) -> float:
+    """Wall time per step (s) of the drive whose mesh is only k_bar h h^T, c h h^T (constant
+    GenericODE2 matrices in place of the user function): fixed step ``dt`` at ``rpm``."""
+    model = hm.linear_model(scenario)
+    system = build_multibody(model, SpeedProfile.constant(rpm))
+    mbs = system.mbs
+    mesh = mbs.GetObjectNumber("mesh")
+    h_local = np.zeros(12)  # the pinion's and gear's node coordinates, as the builder orders
+    h, n_vec = model.mesh_vector, model.geometry.line_of_action
+    h_local[0:3], h_local[3], h_local[6:9], h_local[11] = n_vec, h[TP], -n_vec, h[TG]
+    hh = np.outer(h_local, h_local)
+    mbs.SetObjectParameter(mesh, "forceUserFunction", 0)
+    mbs.SetObjectParameter(mesh, "jacobianUserFunction", 0)
+    mbs.SetObjectParameter(mesh, "stiffnessMatrix", _sparse(model.mesh_stiffness * hh))
+    mbs.SetObjectParameter(mesh, "dampingMatrix", _sparse(model.mesh_damping * hh))
+    add_sensors(system)
+    raw = integrate(system, FLOOR_STEPS * dt, dt)
+    if not raw.complete:
+        raise RuntimeError(f"floor run failed: {raw.message}")
+    return raw.wall_time_s / raw.steps
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--duration", type=float, default=1.0)
     ap.add_argument("--rpm-from", type=float, default=500.0)
     ap.add_argument("--rpm-to", type=float, default=12000.0)
-    ap.add_argument("--methods", default="RK45,LSODA")
+    ap.add_argument("--methods", default="RK45,DOP853,LSODA")
     args = ap.parse_args()
     s = hm.load_scenario("seed")
 
@@ -125,15 +155,21 @@ def main() -> None:
             if err <= exu_err:
                 matched[method] = (rtol, wall)
                 break
+    floor = floor_per_step(s, args.rpm_to, run.time_step) * run.steps
+    rows.append(("Exudyn floor: mesh = k_bar h h^T only (no LTE, no user function)", floor,
+                 float("nan"), f"{1e6 * floor / run.steps:.1f} µs/step against "
+                 f"{1e6 * run.wall_time_s / run.steps:.1f}"))
     print(f"Run-up {args.rpm_from:g} -> {args.rpm_to:g} rpm in {args.duration:g} s (+ lead-in "
           f"{lead_in:.3f} s), seed scenario; envelope error = max |Kv - Kv_ref| per mesh cycle")
     print("| solver | wall (s) | envelope error | notes |")
     print("|---|---:|---:|---|")
     for name, wall, err, note in rows:
-        print(f"| {name} | {wall:.2f} | {err:.2e} | {note} |")
+        shown = "n/a" if math.isnan(err) else f"{err:.2e}"
+        print(f"| {name} | {wall:.2f} | {shown} | {note} |")
     for method, (rtol, wall) in matched.items():
         print(f"matched accuracy: {method} rtol {rtol:g} takes {wall:.2f} s -> Exudyn is "
-              f"{wall / run.wall_time_s:.1f}x faster")
+              f"{wall / run.wall_time_s:.1f}x faster (its floor would be "
+              f"{wall / floor:.1f}x)")
     missing = set(args.methods.split(",")) - set(matched)
     for method in sorted(missing):
         print(f"{method} did not reach Exudyn's accuracy down to rtol {RTOLS[-1]:g} "

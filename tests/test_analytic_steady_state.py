@@ -45,6 +45,33 @@ def test_superposition_equals_direct_complex_solve(seed_model, seed_modes, omega
     assert np.linalg.norm(modal - direct) <= 1e-8 * np.linalg.norm(direct)
 
 
+def test_transfer_over_many_frequencies_equals_direct_solve(seed_model, seed_modes):
+    """``transfer`` (the real-arithmetic sum over conjugate mode pairs used by the Kv curve)
+    equals the direct complex solve for mesh and bearing outputs at 400 frequencies through
+    every mode, to 1e-8 relative (the superposition itself is exact to ~1e-12)."""
+    m = seed_model
+    assert seed_modes._conjugate_pairs is not None  # the fast path is the one tested
+    omega = np.linspace(10.0, 25000.0, 400)
+    outputs = np.vstack([m.mesh_vector, np.eye(10)[[1, 2, 5]]])
+    force = m.mesh_vector
+    got = seed_modes.transfer(omega, seed_modes.residues(outputs, force))  # (400, 4)
+    for w, row in zip(omega, got, strict=True):
+        x = np.linalg.solve(m.K - w**2 * m.M + 1j * w * m.C, force)
+        ref = outputs @ x
+        assert np.linalg.norm(row - ref) <= 1e-8 * np.linalg.norm(ref)
+
+
+def test_transfer_without_conjugate_pairs_takes_the_general_sum():
+    """An overdamped single DOF (two real eigenvalues: no conjugate pair) still gives the
+    closed-form receptance 1/(k - W^2 m + i W c)."""
+    mass, k, c = 2.0, 800.0, 400.0  # zeta = c / (2 sqrt(k m)) = 5
+    modes = complex_modes(np.array([[mass]]), np.array([[k]]), np.array([[c]]))
+    assert modes._conjugate_pairs is None
+    omega = np.array([1.0, 20.0, 300.0])
+    got = modes.transfer(omega, modes.residues(np.eye(1), np.ones(1)))[:, 0]
+    assert np.allclose(got, 1.0 / (k - omega**2 * mass + 1j * omega * c), rtol=1e-12)
+
+
 def test_steady_state_phasors_equal_direct_solve(seed, seed_model):
     """Every DOF phasor and the mesh force phasor P_h = z (h^T X_h - c_h) at 5000 rpm."""
     m = seed_model

@@ -22,11 +22,15 @@ identical to the direct solve (K - Omega^2 M + i Omega C)^-1 F up to round-off.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from scipy.linalg import eig, eigh
 
 RIGID_TOLERANCE = 1e-8  # |omega^2| below this fraction of the largest: rigid (as model.modal)
+# Conjugate partners (eigenvalues, residues) agree to round-off: eig of a real matrix returns
+# exact conjugates, the residues are products of them with real vectors.
+PAIR_TOLERANCE = 1e-9
 
 
 @dataclass(frozen=True)
@@ -65,10 +69,62 @@ class ComplexModes:
         """Sum of :meth:`modal_terms` over the modes: shape omega.shape + (n_out,).
 
         Computed as a matrix product of the modal receptances 1/(i Omega - lambda_k) with the
-        residues, so memory stays at omega.size x 2m however many outputs.
+        residues, so memory stays at omega.size x 2m however many outputs. When the modes and
+        residues come in complex-conjugate pairs (any real M, C, K with real outputs and
+        forces, all modes underdamped) each pair is summed in real arithmetic
+        (:meth:`_pair_transfer`): half the terms, no complex division; same result to
+        round-off (a test compares both).
         """
         omega = np.asarray(omega, dtype=float)
-        return (1.0 / (1j * omega[..., None] - self.eigenvalues)) @ np.atleast_2d(residues).T
+        residues = np.atleast_2d(residues)
+        pairs = self._conjugate_pairs
+        if pairs is not None:
+            upper, partner = pairs
+            r_up = residues[:, upper]
+            scale = np.max(np.abs(residues), initial=0.0)
+            if np.allclose(residues[:, partner], np.conj(r_up), rtol=0.0,
+                           atol=PAIR_TOLERANCE * scale):
+                return self._pair_transfer(omega, self.eigenvalues[upper], r_up)
+        return (1.0 / (1j * omega[..., None] - self.eigenvalues)) @ residues.T
+
+    @staticmethod
+    def _pair_transfer(omega: np.ndarray, lam: np.ndarray, r: np.ndarray) -> np.ndarray:
+        """sum over pairs of r/(i W - lam) + conj(r)/(i W - conj(lam)), for lam (m,) with
+        Im lam > 0 and residues r (n_out, m).
+
+        Over a common denominator a pair is N/D with D = (|lam|^2 - W^2) - 2 i W Re(lam) and
+        N = c + 2 i W Re(r), c = -2 Re(r conj(lam)); with u + i v = D/|D|^2 (real arrays),
+        Re = u c + 2 W v Re(r), Im = 2 W u Re(r) - v c, summed over the pairs by two real
+        matrix products.
+        """
+        w = omega[..., None]
+        u = np.abs(lam) ** 2 - w * w  # Re D
+        v = w * (-2.0 * lam.real)  # Im D
+        den = u * u
+        den += v * v
+        np.divide(u, den, out=u)
+        np.divide(v, den, out=v)
+        c = (-2.0 * (r * np.conj(lam)).real).T  # (m, n_out)
+        both = np.concatenate([c, r.real.T], axis=1)  # (m, 2 n_out)
+        a, b = u @ both, v @ both
+        k = c.shape[1]
+        two_w = 2.0 * w
+        return (a[..., :k] + two_w * b[..., k:]) + 1j * (two_w * a[..., k:] - b[..., :k])
+
+    @cached_property
+    def _conjugate_pairs(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """(upper, partner): the modes with Im lambda > 0 and the index of each one's complex
+        conjugate, or None unless every mode belongs to exactly one such pair."""
+        lam = self.eigenvalues
+        upper = np.flatnonzero(lam.imag > 0)
+        if 2 * upper.size != lam.size:
+            return None
+        partner = np.argmin(np.abs(lam[None, :] - np.conj(lam[upper])[:, None]), axis=1)
+        tol = PAIR_TOLERANCE * np.max(np.abs(lam))
+        if (np.unique(partner).size != upper.size or np.any(lam[partner].imag >= 0)
+                or np.any(np.abs(lam[partner] - np.conj(lam[upper])) > tol)):
+            return None
+        return upper, partner
 
     def response(self, omega: float, force: np.ndarray) -> np.ndarray:
         """Complex amplitude X of the steady response to F e^{i Omega t} (all n DOFs)."""

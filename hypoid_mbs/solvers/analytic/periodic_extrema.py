@@ -36,9 +36,15 @@ def grid_points(harmonics: np.ndarray) -> int:
 def _rotations(phi: np.ndarray, h: np.ndarray) -> np.ndarray:
     """e^{i h phi} (S, H); for orders 1..H as powers of e^{i phi} (H products, one exp)."""
     if np.array_equal(h, np.arange(1, h.size + 1)):
-        # |e^{i phi}| = 1 to round-off, so the product's error grows only like H eps.
-        return np.cumprod(np.broadcast_to(np.exp(1j * phi)[:, None], (phi.size, h.size)),
-                          axis=1)
+        # |e^{i phi}| = 1 to round-off, so the product's error grows only like H eps. One
+        # column product per order (H vector operations; cumprod over a broadcast view is
+        # ~1.6x slower).
+        e = np.exp(1j * phi)
+        rot = np.empty((phi.size, h.size), dtype=complex)
+        rot[:, 0] = e
+        for k in range(1, h.size):
+            np.multiply(rot[:, k - 1], e, out=rot[:, k])
+        return rot
     return np.exp(1j * np.multiply.outer(phi, h))
 
 
@@ -53,10 +59,11 @@ def derivatives(phasors: np.ndarray, harmonics: np.ndarray,
     rot = _rotations(phi, h)  # e^{i h phi}, (S, H)
     if phasors.ndim == 3:
         terms = np.moveaxis(phasors * rot[..., None], 1, -1)  # (S, m, H)
-    else:
-        terms = phasors * rot
-    re, im = terms.real, terms.imag
-    return re.sum(axis=-1), -(im @ h), -(re @ h**2)
+        re, im = terms.real, terms.imag
+        return re.sum(axis=-1), -(im @ h), -(re @ h**2)
+    # Scalar series: the three sums as one product with the weights [1, h, h^2].
+    t = (phasors * rot) @ np.stack([np.ones_like(h), h, h * h], axis=1).astype(complex)
+    return t[:, 0].real, -t[:, 1].imag, -t[:, 2].real
 
 
 def sampled(phasors: np.ndarray, harmonics: np.ndarray, n: int) -> np.ndarray:
@@ -119,7 +126,7 @@ def _candidates(g: np.ndarray, bound: np.ndarray, sign: float):
     # Near-best samples beyond the best sample's own crest (+-2 samples) mean another crest.
     rows = np.arange(s)
     own = sum(near[rows, (j + d) % n].astype(int) for d in range(-WINDOW, WINDOW + 1))
-    several = np.flatnonzero(near.sum(axis=1) > own)
+    several = np.flatnonzero(np.count_nonzero(near, axis=1) > own)
     r2, c2 = np.nonzero(near[several])
     rows = np.concatenate([np.arange(s), several[r2]])
     cols = np.concatenate([j, c2])
