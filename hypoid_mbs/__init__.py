@@ -2,23 +2,39 @@
 
 Pipeline: parameters -> geometry -> mesh/excitation -> model matrices -> solvers (analytic,
 multibody) -> results -> sinks (rerun, figures, CLI).
+
+The public names below are imported on first use (PEP 562): the solvers pull in scipy.signal
+and Exudyn, and a command such as ``hypoid-mbs geometry`` needs neither (the whole set took
+~1.5 s to import).
 """
 
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING
+
 from hypoid_mbs.errors import HypoidInputError, ScenarioError, SolverError
-from hypoid_mbs.geometry.hypoid import HypoidGeometry, hypoid_geometry
-from hypoid_mbs.mesh.tooth_pairs import ToothPairMesh, tooth_pair_mesh
-from hypoid_mbs.model.linear_model import LinearModel, linear_model
-from hypoid_mbs.model.modal import ModalAnalysis, modal_analysis
-from hypoid_mbs.parameters.scenario import Scenario, load_scenario
-from hypoid_mbs.solvers.analytic.floquet import floquet_stability
-from hypoid_mbs.solvers.analytic.harmonic_balance import harmonic_balance, lti_comparison
-from hypoid_mbs.solvers.analytic.kv_curve import dynamic_load_factor
-from hypoid_mbs.solvers.analytic.steady_state import steady_state
-from hypoid_mbs.solvers.multibody.simulate import (
-    simulate_coastdown,
-    simulate_runup,
-    simulate_steady,
-)
+
+_LAZY = {
+    "HypoidGeometry": "hypoid_mbs.geometry.hypoid",
+    "hypoid_geometry": "hypoid_mbs.geometry.hypoid",
+    "ToothPairMesh": "hypoid_mbs.mesh.tooth_pairs",
+    "tooth_pair_mesh": "hypoid_mbs.mesh.tooth_pairs",
+    "LinearModel": "hypoid_mbs.model.linear_model",
+    "linear_model": "hypoid_mbs.model.linear_model",
+    "ModalAnalysis": "hypoid_mbs.model.modal",
+    "modal_analysis": "hypoid_mbs.model.modal",
+    "Scenario": "hypoid_mbs.parameters.scenario",
+    "load_scenario": "hypoid_mbs.parameters.scenario",
+    "floquet_stability": "hypoid_mbs.solvers.analytic.floquet",
+    "harmonic_balance": "hypoid_mbs.solvers.analytic.harmonic_balance",
+    "lti_comparison": "hypoid_mbs.solvers.analytic.harmonic_balance",
+    "dynamic_load_factor": "hypoid_mbs.solvers.analytic.kv_curve",
+    "steady_state": "hypoid_mbs.solvers.analytic.steady_state",
+    "simulate_coastdown": "hypoid_mbs.solvers.multibody.simulate",
+    "simulate_runup": "hypoid_mbs.solvers.multibody.simulate",
+    "simulate_steady": "hypoid_mbs.solvers.multibody.simulate",
+}
 
 __all__ = [
     "HypoidGeometry",
@@ -43,3 +59,32 @@ __all__ = [
     "steady_state",
     "tooth_pair_mesh",
 ]
+
+if TYPE_CHECKING:  # the same names, eagerly, for type checkers and editors
+    from hypoid_mbs.geometry.hypoid import HypoidGeometry, hypoid_geometry
+    from hypoid_mbs.mesh.tooth_pairs import ToothPairMesh, tooth_pair_mesh
+    from hypoid_mbs.model.linear_model import LinearModel, linear_model
+    from hypoid_mbs.model.modal import ModalAnalysis, modal_analysis
+    from hypoid_mbs.parameters.scenario import Scenario, load_scenario
+    from hypoid_mbs.solvers.analytic.floquet import floquet_stability
+    from hypoid_mbs.solvers.analytic.harmonic_balance import harmonic_balance, lti_comparison
+    from hypoid_mbs.solvers.analytic.kv_curve import dynamic_load_factor
+    from hypoid_mbs.solvers.analytic.steady_state import steady_state
+    from hypoid_mbs.solvers.multibody.simulate import (
+        simulate_coastdown,
+        simulate_runup,
+        simulate_steady,
+    )
+
+
+def __getattr__(name: str):
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'hypoid_mbs' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value  # later look-ups skip this function
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

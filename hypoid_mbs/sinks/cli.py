@@ -2,10 +2,15 @@
 
 SCENARIO is a built-in name (``seed``, ``seed_table``) or a path to a TOML file. Errors in the
 input are printed as one line naming the key, the value and the allowed range (exit code 2).
+
+Every command is registered here. Those defined in other modules are imported when they run
+(or when ``--help`` lists them): their modules load rerun, matplotlib or Exudyn, which
+``geometry`` and ``modes`` do not need (the eager imports took ~2.7 s at every start).
 """
 
 from __future__ import annotations
 
+import importlib
 import json
 import sys
 
@@ -15,23 +20,45 @@ from hypoid_mbs.errors import HypoidInputError, SolverError
 from hypoid_mbs.model.linear_model import linear_model
 from hypoid_mbs.model.modal import modal_analysis
 from hypoid_mbs.parameters.scenario import load_scenario
-from hypoid_mbs.sinks import cli_parametric, report
-from hypoid_mbs.sinks.cli_kv import kv, run_summary
-from hypoid_mbs.sinks.cli_multibody import coastdown, runup, steady
-from hypoid_mbs.sinks.cli_review import review
-from hypoid_mbs.sinks.recording import (
+from hypoid_mbs.sinks import report
+from hypoid_mbs.sinks.recording_target import (
     RecordingTarget,
-    record_main_job_runup,
     recording_message,
     recording_options,
-    summary_text,
 )
 
 SCENARIO = click.argument("scenario", default="seed", required=False)
 
+# command name -> "module:attribute" of its click command
+LAZY_COMMANDS = {
+    "review": "hypoid_mbs.sinks.cli_review:review",
+    "kv": "hypoid_mbs.sinks.cli_kv:kv",
+    "steady": "hypoid_mbs.sinks.cli_multibody:steady",
+    "runup": "hypoid_mbs.sinks.cli_multibody:runup",
+    "coastdown": "hypoid_mbs.sinks.cli_multibody:coastdown",
+    "pairs": "hypoid_mbs.sinks.cli_parametric:pairs",
+    "stability": "hypoid_mbs.sinks.cli_parametric:stability",
+    "hill": "hypoid_mbs.sinks.cli_parametric:hill",
+    "pairs-exudyn": "hypoid_mbs.sinks.cli_parametric:pairs_exudyn",
+    "pairs-branch": "hypoid_mbs.sinks.cli_parametric:pairs_branch",
+}
+
 
 class _Group(click.Group):
-    """Turn input and solver errors into one clear line instead of a traceback."""
+    """Lazily loaded commands (:data:`LAZY_COMMANDS`); input and solver errors become one
+    clear line instead of a traceback."""
+
+    def list_commands(self, ctx: click.Context) -> list[str]:
+        return sorted({*super().list_commands(ctx), *LAZY_COMMANDS})
+
+    def get_command(self, ctx: click.Context, name: str) -> click.Command | None:
+        if name in LAZY_COMMANDS and name not in self.commands:
+            module, attribute = LAZY_COMMANDS[name].split(":")
+            command = getattr(importlib.import_module(module), attribute)
+            if command.name != name:
+                raise RuntimeError(f"LAZY_COMMANDS[{name!r}] is the command {command.name!r}")
+            self.add_command(command)
+        return super().get_command(ctx, name)
 
     def invoke(self, ctx: click.Context):
         try:
@@ -77,6 +104,9 @@ def modes(scenario: str, as_json: bool) -> None:
 @recording_options
 def run(scenario: str, recording: RecordingTarget) -> None:
     """The main job: geometry report, static state, mode table, short Exudyn run-up."""
+    from hypoid_mbs.sinks.cli_kv import run_summary
+    from hypoid_mbs.sinks.recording import record_main_job_runup, summary_text
+
     s = load_scenario(scenario)
     model = linear_model(s)
     modal = modal_analysis(model)
@@ -89,11 +119,6 @@ def run(scenario: str, recording: RecordingTarget) -> None:
     click.echo("Run-up (Exudyn) against the analytic steady Kv\n" + summary_text(summary))
     click.echo(recording_message(summary, recording))
 
-
-for command in (review, kv, steady, runup, coastdown, cli_parametric.pairs,
-                cli_parametric.stability, cli_parametric.hill, cli_parametric.pairs_exudyn,
-                cli_parametric.pairs_branch):
-    main.add_command(command)
 
 if __name__ == "__main__":
     main()
