@@ -20,6 +20,7 @@ from hypoid_mbs.errors import HypoidInputError
 from hypoid_mbs.model.linear_model import TP
 from hypoid_mbs.sinks import recording as rec_mod
 from hypoid_mbs.sinks.recording import (
+    DOF_GROUPS,
     Recording,
     RecordingTarget,
     grpc_url,
@@ -66,9 +67,14 @@ def test_round_trip_is_bit_exact(steady_file):
     # float64 scalars go through Arrow unchanged: bit-exact equality is the right test.
     fn = data["mesh_force/exudyn"]
     assert np.array_equal(fn.scalars(), exu.mesh_force)
-    assert np.array_equal(data["dofs/theta_p"].scalars(), exu.dofs[:, TP])
-    assert np.array_equal(data["dofs/y_g"].scalars(), exu.dofs[:, 7])
-    assert np.array_equal(data["bearing_force/gear/r"].scalars(), exu.bearing_forces["gear"][:, 1])
+    # every DOF, in its group's columns (recording.DOF_GROUPS), and the bearing forces
+    for group, columns in DOF_GROUPS.items():
+        assert np.array_equal(data[f"dofs/{group}"].matrix(), exu.dofs[:, columns])
+    assert data["dofs/rotations"].matrix()[:, 1].tolist() == exu.dofs[:, TP].tolist()
+    assert sorted(i for c in DOF_GROUPS.values() for i in c) == list(range(10))
+    for member in ("pinion", "gear"):
+        assert np.array_equal(data[f"bearing_force/{member}"].matrix(),
+                              exu.bearing_forces[member])
     # sim_time is a duration timeline in whole nanoseconds
     assert np.array_equal(fn.indexes["sim_time"], np.rint(exu.t * 1e9).astype(np.int64))
 

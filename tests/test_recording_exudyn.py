@@ -31,10 +31,10 @@ def test_review_of_exudyn_runup_equals_solver(tmp_path, seed, tiny_runup):
     back = review(path)
     assert back.kv_exudyn == r.peak_kv  # same float64, through the file
     assert back.speed_at_kv_exudyn_rpm == r.peak_speed_rpm
-    data = read_entities(path, {"mesh_force/exudyn", "kv/exudyn", "dofs/theta_g"})
+    data = read_entities(path, {"mesh_force/exudyn", "kv/exudyn", "dofs/rotations"})
     assert np.array_equal(data["mesh_force/exudyn"].scalars(), r.mesh_force)
     assert np.array_equal(data["kv/exudyn"].scalars(), r.kv)
-    assert np.array_equal(data["dofs/theta_g"].scalars(), r.dofs[:, 5])
+    assert np.array_equal(data["dofs/rotations"].matrix()[:, 2], r.dofs[:, 5])  # theta_g
 
 
 def test_main_job_writes_runup_recording(tmp_path, monkeypatch):

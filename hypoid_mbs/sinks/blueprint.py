@@ -11,10 +11,8 @@ from __future__ import annotations
 
 import rerun.blueprint as rrb
 
-from hypoid_mbs.model.linear_model import DOF_NAMES
-
-TRANSLATIONS = [f"/dofs/{n}" for n in DOF_NAMES if not n.startswith("theta")]
-ROTATIONS = [f"/dofs/{n}" for n in DOF_NAMES if n.startswith("theta")]
+TRANSLATIONS = ["/dofs/pinion", "/dofs/gear"]  # the DOF groups of recording.DOF_GROUPS
+ROTATIONS = ["/dofs/rotations"]
 
 
 def _documents() -> rrb.Tabs:
@@ -33,8 +31,7 @@ def _signals() -> rrb.Tabs:
         rrb.TimeSeriesView(origin="/dofs", contents=TRANSLATIONS, name="DOFs: x, y, z (m)"),
         rrb.TimeSeriesView(origin="/dofs", contents=ROTATIONS, name="DOFs: theta (rad)"),
         rrb.TimeSeriesView(origin="/bearing_force", name="Bearing forces (N)"),
-        rrb.TimeSeriesView(origin="/mesh", contents=["/mesh/lte_um", "/mesh/deflection_um"],
-                           name="LTE and deflection (um)"),
+        rrb.TimeSeriesView(origin="/mesh/lte_and_deflection_um", name="LTE and deflection (um)"),
         rrb.TimeSeriesView(origin="/mesh/stiffness_n_per_m", name="Mesh stiffness (N/m)"),
         rrb.StateTimelineView(origin="/mesh/contact", name="Contact"),
         name="Signals",

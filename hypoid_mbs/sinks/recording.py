@@ -7,11 +7,16 @@ sweeps, ``speed_rpm`` (sequence, whole rpm)):
   periodic waveform Fn = F_n_bar + Re sum_h P_h e^{i h phi} evaluated at the *simulated* mesh
   phase phi = z_p theta_p of every Exudyn sample (same times, same phase). Run-up: the analytic
   steady envelope Kv(n) F_n_bar and min Fn(n) at the instantaneous speed n(t)
-  (``mesh_force/analytic_max``, ``mesh_force/analytic_min``) around the Exudyn force.
+  (``mesh_force/analytic_envelope``: two series) around the Exudyn force.
 * ``kv/exudyn``, ``kv/analytic``: Kv = max Fn / F_n_bar (SPEC §5); ``speed/pinion_rpm``.
-* ``dofs/<name>`` every DOF of SPEC §1 (SI); ``bearing_force/<member>/<t|r|a>``.
-* ``mesh/lte_um``, ``mesh/stiffness_n_per_m`` at the mesh phase; ``mesh/contact`` (state
-  changes "contact" / "contact lost" where Fn <= 0).
+* every DOF of SPEC §1 (SI), one series each, grouped by unit and member into
+  ``dofs/rotations`` (theta_m, theta_p, theta_g, theta_L in rad), ``dofs/pinion`` and
+  ``dofs/gear`` (x, y, z in m); ``bearing_force/<member>`` (t, r, a in N). A group is one
+  entity with one row per sample (not one entity per series): rerun stores a row id and the
+  timelines with every row, which made the per-DOF entities 3x their data.
+* ``mesh/lte_and_deflection_um`` (LTE at the mesh phase and delta = h^T X),
+  ``mesh/stiffness_n_per_m`` at the mesh phase; ``mesh/contact`` (state changes "contact" /
+  "contact lost" where Fn <= 0).
 * ``world/...``: the pitch-cone frusta of pinion and gear at the real geometry, their axes, the
   line-of-action arrow at the mean point scaled by Fn, the bodies turning with their angles.
 * ``docs/...``: scenario parameters, derived geometry against the table, mode table, summary.
@@ -45,6 +50,8 @@ from hypoid_mbs.model.linear_model import (
     GEAR_TRANSLATIONS,
     PINION_TRANSLATIONS,
     TG,
+    TL,
+    TM,
     TP,
     LinearModel,
     linear_model,
@@ -64,7 +71,10 @@ from hypoid_mbs.sinks.recording_target import (  # noqa: F401 - re-exported for 
 )
 
 APPLICATION_ID = "hypoid_mbs"
-FORMAT = "hypoid_mbs.recording/1"  # bump when the layout below changes; review checks it
+FORMAT = "hypoid_mbs.recording/2"  # bump when the layout below changes; review checks it
+# Layouts review still reads: it needs only the summary and the Kv series, the same in all.
+# (/1 had one entity per DOF and bearing-force component.)
+READABLE_FORMATS = ("hypoid_mbs.recording/1", FORMAT)
 SUMMARY_ENTITY = "summary"
 SUMMARY_COMPONENT = "hypoid_mbs_summary"
 TIME = "sim_time"
@@ -75,6 +85,9 @@ PARTIAL = ".partial"
 MAX_3D_FRAMES = 5000
 MEMBERS = ("pinion", "gear")
 MEMBER_AXES = ("t", "r", "a")  # the document's x, y, z: tangential, radial, axial
+# DOF columns (SPEC §1 order) of each recorded group
+DOF_GROUPS = {"rotations": [TM, TP, TG, TL], "pinion": list(PINION_TRANSLATIONS),
+              "gear": list(GEAR_TRANSLATIONS)}
 # Contact codes as in hypoid_mbs.results.multibody (DRIVE_FLANK, SEPARATED, COAST_FLANK).
 CONTACT_STATES = {1: "contact", 0: "contact lost", -1: "coast flank contact"}
 
@@ -160,9 +173,11 @@ class Recording:
         if self.stream is not None:
             self.stream.log(entity, archetype, static=True, strict=True)
 
-    def scalars(self, entity: str, values: np.ndarray, indexes: list, name: str,
-                color: tuple[int, int, int] | None = None) -> None:
-        """A time series: values over the given index columns, styled once (static)."""
+    def scalars(self, entity: str, values: np.ndarray, indexes: list, name: str | list[str],
+                color: tuple[int, int, int] | list[tuple[int, int, int]] | None = None
+                ) -> None:
+        """A time series over the given index columns, styled once (static): ``values`` (n,)
+        with one ``name``, or (n, k) with k names (k series on one entity, one row each)."""
         self.static(entity, rr.SeriesLines(names=name, colors=color))
         self.columns(entity, indexes, rr.Scalars.columns(scalars=np.asarray(values, float)))
 
@@ -443,19 +458,19 @@ def record_time_domain(rec: Recording, model: LinearModel, excitation: MeshExcit
     idx = index_columns(t, speed if sweep else None)
     rec.scalars(f"mesh_force/{solver}", mesh_force, idx, f"Fn {solver} (N)", (30, 90, 200))
     rec.scalars("speed/pinion_rpm", speed, idx, f"pinion speed {solver} (rpm)")
-    for i, name in enumerate(model.dof_names):
-        unit = "rad" if name.startswith("theta") else "m"
-        rec.scalars(f"dofs/{name}", dofs[:, i], idx, f"{name} ({unit})")
+    names = model.dof_names
+    for group, columns in DOF_GROUPS.items():
+        unit = "rad" if group == "rotations" else "m"
+        rec.scalars(f"dofs/{group}", dofs[:, columns], idx,
+                    [f"{names[i]} ({unit})" for i in columns])
     for member in MEMBERS:
-        forces = np.asarray(bearing_forces[member], float)
-        for j, axis in enumerate(MEMBER_AXES):
-            rec.scalars(f"bearing_force/{member}/{axis}", forces[:, j], idx,
-                        f"{member} bearing {axis} (N)")
+        rec.scalars(f"bearing_force/{member}", np.asarray(bearing_forces[member], float), idx,
+                    [f"{member} bearing {axis} (N)" for axis in MEMBER_AXES])
     phase = mesh_phase(result_phase, model, dofs)
-    rec.scalars("mesh/lte_um", 1e6 * excitation.lte(phase), idx, "LTE (um)")
+    rec.scalars("mesh/lte_and_deflection_um",
+                1e6 * np.column_stack([excitation.lte(phase), dofs @ model.mesh_vector]), idx,
+                ["LTE (um)", f"delta = h^T X {solver} (um)"])
     rec.scalars("mesh/stiffness_n_per_m", excitation.stiffness(phase), idx, "k (N/m)")
-    rec.scalars("mesh/deflection_um", 1e6 * (dofs @ model.mesh_vector), idx,
-                f"delta = h^T X {solver} (um)")
     codes = np.asarray(contact, int)
     change = np.flatnonzero(np.diff(np.concatenate([[codes[0] + 1], codes])) != 0)
     states = [CONTACT_STATES.get(int(c), str(c)) for c in codes[change]]
@@ -692,10 +707,11 @@ def record_runup(s: Scenario, runup, *, analytic=None, target: RecordingTarget |
                            runup.bearing_forces, speed, "exudyn", True, codes,
                            getattr(runup, "mesh_phase", None))
         idx = index_columns(t, speed)
-        rec.scalars("mesh_force/analytic_max", np.interp(speed, a_speeds, a_kv) * f_bar, idx,
-                    "analytic Kv(n) F_n (N)", (230, 120, 30))
-        rec.scalars("mesh_force/analytic_min", np.interp(speed, a_speeds, a_min), idx,
-                    "analytic min Fn(n) (N)", (240, 180, 90))
+        envelope = np.column_stack([np.interp(speed, a_speeds, a_kv) * f_bar,
+                                    np.interp(speed, a_speeds, a_min)])
+        rec.scalars("mesh_force/analytic_envelope", envelope, idx,
+                    ["analytic Kv(n) F_n (N)", "analytic min Fn(n) (N)"],
+                    [(230, 120, 30), (240, 180, 90)])
         if kv_exu.size:
             rec.scalars("kv/exudyn", kv_exu,
                         index_columns(_times_at_speeds(t, speed, kv_speeds), kv_speeds),

@@ -22,6 +22,7 @@ from hypoid_mbs.errors import HypoidInputError
 from hypoid_mbs.sinks.recording import (
     APPLICATION_ID,
     FORMAT,
+    READABLE_FORMATS,
     SPEED,
     SUMMARY_COMPONENT,
     SUMMARY_ENTITY,
@@ -46,6 +47,10 @@ class Series:
     def scalars(self) -> np.ndarray:
         """Rows of a Scalars series as a float array (one value per row)."""
         return np.array([v[0] for v in self.values], dtype=float)
+
+    def matrix(self) -> np.ndarray:
+        """Rows of a multi-series Scalars entity (k values per row) as an (n, k) array."""
+        return np.array(self.values, dtype=float)
 
     def seconds(self) -> np.ndarray:
         return self.indexes[TIME] / 1e9
@@ -132,7 +137,7 @@ def review(path: str | Path) -> RunSummary:
         summary = RunSummary.from_json(text)
     except (ValueError, TypeError, json.JSONDecodeError) as exc:
         raise _bad(path, f"unreadable summary: {exc}") from None
-    if summary.format != FORMAT:
+    if summary.format not in READABLE_FORMATS:
         raise _bad(path, f"format '{summary.format}', this tool reads '{FORMAT}'")
     for solver, value in (("exudyn", summary.kv_exudyn), ("analytic", summary.kv_analytic)):
         rec = series.get(f"kv/{solver}")
