@@ -5,7 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hypoid_mbs.mesh.excitation import mesh_excitation
+from hypoid_mbs.mesh.excitation import (
+    DIRECT_ORDERS,
+    MeshExcitation,
+    fourier_series,
+    mesh_excitation,
+)
 
 
 def test_seed_lte_is_the_stated_cosine_series(seed):
@@ -28,3 +33,21 @@ def test_scalar_phase_and_constant_stiffness(seed):
     e = mesh_excitation(seed)
     assert float(e.lte(0.0)) == pytest.approx(2.85e-6, rel=1e-12)
     assert np.all(e.stiffness(np.zeros(4)) == seed.stiffness.mesh_mean)
+
+
+@pytest.mark.parametrize("orders", [DIRECT_ORDERS + 1, 3000, 10824])
+def test_long_series_by_recurrence_equals_the_exponentials(orders):
+    """Many orders (a hunting-tooth cycle: 10 824 for the seed with pitch errors) go through
+    the power recurrence; it must equal the direct sum of exponentials. Both carry an error
+    ~ n eps relative to sum |c_n| (the exponentials through their arguments n phi), so they
+    agree to 1e-11 of sum |c_n| at 1e4 orders; measured ~1e-12."""
+    rng = np.random.default_rng(7)
+    c = (rng.normal(size=orders) + 1j * rng.normal(size=orders)) * 1e-7 / np.arange(1, orders + 1)
+    phi = rng.uniform(-50.0, 50.0, size=(3, 97))
+    direct = np.real(np.exp(1j * np.multiply.outer(phi, np.arange(1, orders + 1))) @ c)
+    got = fourier_series(phi, c)
+    assert got.shape == phi.shape
+    assert np.max(np.abs(got - direct)) <= 1e-11 * np.sum(np.abs(c))
+    ex = MeshExcitation(c, 1e9)
+    at = float(np.real(np.exp(1j * 1.3 * np.arange(1, orders + 1)) @ c))
+    assert ex.lte(1.3) == pytest.approx(at, abs=1e-11 * np.sum(np.abs(c)))

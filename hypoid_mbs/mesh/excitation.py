@@ -40,18 +40,44 @@ class MeshExcitation:
 
     def lte(self, phi: np.ndarray | float) -> np.ndarray:
         """LTE at mesh phase phi (m)."""
-        phi = np.asarray(phi, dtype=float)
-        return np.real(np.exp(1j * np.multiply.outer(phi, self.harmonics)) @ self.coefficients)
+        return fourier_series(phi, self.coefficients)
 
     def dlte_dphi(self, phi: np.ndarray | float) -> np.ndarray:
         """d LTE / d phi (m/rad); times the mesh angular rate gives d LTE/dt."""
-        phi = np.asarray(phi, dtype=float)
-        return np.real(np.exp(1j * np.multiply.outer(phi, self.harmonics))
-                       @ (1j * self.harmonics * self.coefficients))
+        return fourier_series(phi, 1j * self.harmonics * self.coefficients)
 
     def stiffness(self, phi: np.ndarray | float) -> np.ndarray:
         """Mesh stiffness k(phi) (N/m): constant k_bar for a Fourier LTE."""
         return np.full(np.shape(phi), self.mean_stiffness)
+
+
+DIRECT_ORDERS = 256  # up to this many orders: one complex exponential per point and order
+ORDER_BLOCK = 512  # orders per block of the recurrence (memory: points x ORDER_BLOCK)
+
+
+def fourier_series(phi: np.ndarray | float, coefficients: np.ndarray) -> np.ndarray:
+    """Re sum_{n=1}^{H} c_n e^{i n phi} at every phi (any shape), c_n = coefficients[n-1].
+
+    Few orders: e^{i n phi} directly. Many (a hunting-tooth cycle has ~1e4): the powers z^n of
+    z = e^{i phi} by the recurrence z^(n0 + j) = z^n0 z^j over blocks of ORDER_BLOCK orders -
+    complex products instead of exponentials, ~12x faster at 1e4 orders. |z| = 1 to
+    round-off, so the powers' relative error grows like n eps (~1e-12 at 1e4 orders), as does
+    that of the exponentials, whose arguments n phi carry n eps too.
+    """
+    phi = np.asarray(phi, dtype=float)
+    c = np.asarray(coefficients, dtype=complex)
+    if c.size <= DIRECT_ORDERS:
+        return np.real(np.exp(1j * np.multiply.outer(phi, np.arange(1, c.size + 1))) @ c)
+    z = np.exp(1j * phi.ravel())
+    width = min(ORDER_BLOCK, c.size)
+    powers = np.cumprod(np.broadcast_to(z[:, None], (z.size, width)), axis=1)  # z^1..z^width
+    base = np.ones_like(z)  # z^n0
+    out = np.zeros(z.size)
+    for n0 in range(0, c.size, width):
+        block = base[:, None] * powers[:, :min(width, c.size - n0)]  # z^(n0+1) ...
+        out += np.real(block @ c[n0:n0 + block.shape[1]])
+        base = block[:, -1]
+    return out.reshape(phi.shape)
 
 
 def mesh_excitation(scenario: Scenario) -> MeshExcitation:
