@@ -84,3 +84,21 @@ def test_rigid_mesh_phase_phasors(seed):
     assert run.dofs.shape == (len(run.t), 10)
     assert set(run.bearing_forces) == {"pinion", "gear"}
     assert not run.contact_loss.occurred
+
+
+def test_rk4_derived_step_is_capped_for_stability(seed):
+    """At 500 rpm, 20 steps per period of the 3rd harmonic would be 182 us, beyond explicit
+    RK4's stability limit 2 sqrt(2)/omega for the 2981 Hz mesh mode (151 us): uncapped the
+    run diverges within a millisecond. The derived step is capped at half the limit, and the
+    run then equals the analytic steady state (Kv - 1 and |P_1..3| within SPEC §8.3's 2 %;
+    measured 0.5 %)."""
+    from hypoid_mbs.solvers.multibody.integration import RK4_STABILITY_LIMIT
+
+    run = simulate_steady(seed, 500.0, integrator="rk4", steps_per_period=20, cycles=4)
+    omega_max = 2 * np.pi * 2981.3
+    # 0.51, not 0.5: whole steps per mesh cycle round the step by < 1 %
+    assert run.complete and run.time_step <= 0.51 * RK4_STABILITY_LIMIT / omega_max
+    ref = steady_state(seed, 500.0)
+    assert run.kv - 1 == pytest.approx(ref.kv - 1, rel=0.02)
+    got, want = np.abs(run.mesh_force_phasors[:3]), np.abs(ref.mesh_force_phasors[:3])
+    assert np.all(np.abs(got - want) <= 0.02 * want)

@@ -93,6 +93,24 @@ def time_step(mesh_frequency_hz: float, highest_harmonic: int, steps_per_period:
     return 1.0 / (steps_per_period * highest_harmonic * mesh_frequency_hz)
 
 
+# RK4 is stable for |lambda dt| <= 2 sqrt(2) on the imaginary axis, where the lightly damped
+# modes lie; a derived step keeps half of that, which also covers a mesh up to 4x stiffer than
+# k_bar (omega ~ sqrt(k): overlapping tooth pairs).
+RK4_STABILITY_LIMIT = 2.0 * math.sqrt(2.0)
+RK4_STABLE_FRACTION = 0.5
+
+
+def stable_time_step(dt: float, integrator: str, omega_max: float) -> float:
+    """A derived step ``dt``, capped for the explicit RK4 at RK4_STABLE_FRACTION of its
+    stability limit for the fastest mode omega_max (rad/s): steps per period of the
+    excitation alone would exceed it at low speed (500 rpm, 20 steps per period of the 3rd
+    harmonic: 182 us, against 151 us for the seed's 2981 Hz mesh mode). The trapezoidal rule
+    is A-stable: ``dt`` unchanged. A step the user gives (``time_step_s``) is never capped."""
+    if integrator == "rk4" and omega_max > 0:
+        return min(dt, RK4_STABLE_FRACTION * RK4_STABILITY_LIMIT / omega_max)
+    return dt
+
+
 def check_time_step(dt: float) -> float:
     try:
         dt = float(dt)

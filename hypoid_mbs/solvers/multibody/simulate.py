@@ -44,6 +44,7 @@ from hypoid_mbs.solvers.multibody.integration import (
     add_sensors,
     check_time_step,
     integrate,
+    stable_time_step,
     time_step,
 )
 
@@ -69,6 +70,11 @@ def _check_cycles(cycles: int) -> int:
     if isinstance(cycles, bool) or not isinstance(cycles, int | np.integer) or cycles < 2:
         raise HypoidInputError("cycles", cycles, "a whole number of mesh cycles >= 2")
     return int(cycles)
+
+
+def fastest_mode(md: MeshDynamics) -> float:
+    """max_k |lambda_k| of the elastic complex modes (rad/s): the explicit step's limit."""
+    return float(np.max(np.abs(md.modes.eigenvalues)))
 
 
 def decay_rate(md: MeshDynamics) -> float:
@@ -177,7 +183,8 @@ def simulate_steady(scenario: Scenario, speed_rpm: float, *, cycles: int = 20,
     md = mesh_dynamics(scenario, excitation)
     f_m = md.teeth_pinion * n / 60.0
     dt = (check_time_step(time_step_s) if time_step_s is not None
-          else time_step(f_m, int(np.max(md.harmonics)), steps_per_period))
+          else stable_time_step(time_step(f_m, int(np.max(md.harmonics)), steps_per_period),
+                                integrator, fastest_mode(md)))
     if settle is None:
         settle = math.log(1.0 / SETTLE_RESIDUAL) / decay_rate(md)
     # Whole steps per mesh cycle keep the window on whole cycles.
@@ -255,15 +262,18 @@ def _sweep(kind: str, scenario: Scenario, rpm_from: float, rpm_to: float, durati
         lead_in = math.log(1.0 / LEAD_IN_RESIDUAL) / decay_rate(md)
     profile = SpeedProfile.ramp(a, b, duration, t_start=lead_in)
     harmonic = int(np.max(md.harmonics))
+    omega_max = fastest_mode(md)
     dt = (check_time_step(time_step_s) if time_step_s is not None
-          else time_step(md.teeth_pinion * max(a, b) / 60.0, harmonic, steps_per_period))
+          else stable_time_step(time_step(md.teeth_pinion * max(a, b) / 60.0, harmonic,
+                                          steps_per_period), integrator, omega_max))
     step_for = None
     if time_step_s is None:
         def step_for(t0: float) -> float:
             """Steps per period held at the chunk's highest set speed (its start or end)."""
             def at(t: float) -> float:
-                return time_step(md.teeth_pinion * profile.omega(t) / RPM / 60.0, harmonic,
-                                 steps_per_period)
+                return stable_time_step(
+                    time_step(md.teeth_pinion * profile.omega(t) / RPM / 60.0, harmonic,
+                              steps_per_period), integrator, omega_max)
             h = at(t0)
             return min(h, at(t0 + CHUNK_STEPS * h))
     system = _build(md, profile, options, excitation)

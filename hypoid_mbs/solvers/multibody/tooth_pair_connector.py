@@ -39,8 +39,13 @@ from hypoid_mbs.results.parametric import PairBranch, PairRun
 from hypoid_mbs.solvers.analytic.steady_state import check_speed, mesh_dynamics
 from hypoid_mbs.solvers.multibody.builder import MultibodyOptions, build_multibody
 from hypoid_mbs.solvers.multibody.drive import SpeedProfile
-from hypoid_mbs.solvers.multibody.integration import add_sensors, integrate, time_step
-from hypoid_mbs.solvers.multibody.simulate import decay_rate
+from hypoid_mbs.solvers.multibody.integration import (
+    add_sensors,
+    integrate,
+    stable_time_step,
+    time_step,
+)
+from hypoid_mbs.solvers.multibody.simulate import decay_rate, fastest_mode
 
 DRIVE, SEPARATED = 1, 0  # contact state codes of the multibody results
 SETTLE_RESIDUAL = 1e-2  # start transient left when the evaluation window opens
@@ -169,7 +174,8 @@ def simulate_pairs(scenario: Scenario, speed_rpm: float, *, cycles: int = 10,
             raise HypoidInputError("ramp_s", ramp_s, "a ramp duration > 0 s")
         profile = SpeedProfile.ramp(n0, n1, ramp_s, t_start=settle_time_s)
         top, end = max(n0, n1), settle_time_s + ramp_s
-    dt = time_step(z_p * top / 60.0, highest_harmonic, steps_per_period)
+    dt = stable_time_step(time_step(z_p * top / 60.0, highest_harmonic, steps_per_period),
+                          integrator, fastest_mode(md))
     law = pair_force_law(mesh, model.mesh_damping, model.mesh_stiffness,
                          model.static_mesh_force, unilateral)
     # Mesh phase from the pinion spin (the options' default), as the pair law expects.
