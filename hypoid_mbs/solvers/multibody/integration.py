@@ -75,7 +75,8 @@ LOCK_TOLERANCE = 1e-9  # m or rad: a locked coordinate beyond it means the lock 
 SPEED_TOLERANCE = 0.5  # fraction of the set point (plus 100 rpm) before a run counts as lost
 
 # "trapezoidal": the default (see above); "rk4": explicit Runge-Kutta 4, conditionally stable
-# (dt < 2.8/omega_max), for comparisons only.
+# (dt < 2.8/omega_max; a derived step is capped, :func:`stable_time_step`), 4th order and
+# without Newton iterations through contact switches, for comparisons and contact loss.
 INTEGRATORS = {"trapezoidal": exu.DynamicSolverType.GeneralizedAlpha,
                "rk4": exu.DynamicSolverType.RK44}
 
