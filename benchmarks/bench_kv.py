@@ -26,6 +26,7 @@ import numpy as np
 
 import hypoid_mbs as hm
 from hypoid_mbs.mesh.excitation import MeshExcitation
+from hypoid_mbs.solvers.analytic.kv_curve import dynamic_load_factor  # not lazily: see main
 from hypoid_mbs.solvers.analytic.periodic_extrema import extrema, grid_points, sampled
 from hypoid_mbs.solvers.analytic.steady_state import mesh_dynamics, output_phasors
 
@@ -76,7 +77,9 @@ def main() -> None:
         times.append(time.perf_counter() - t0)
     t_vec = min(times)
     t0 = time.perf_counter()
-    curve = hm.dynamic_load_factor(s, speeds, excitation=exc)
+    # imported at the top: hypoid_mbs loads its solvers on first use, and the first use of
+    # the peak finder would put scipy.signal's import (~0.7 s) into this timing
+    curve = dynamic_load_factor(s, speeds, excitation=exc)
     t_full = time.perf_counter() - t0
     t0 = time.perf_counter()
     kv_dir, _ = direct(md, speeds)

@@ -184,6 +184,49 @@ def test_exact_extrema_against_dense_sampling():
     np.testing.assert_allclose(norm_max(mean, vec, h), dense, rtol=1e-6)
 
 
+def test_extrema_find_a_degenerate_double_crest():
+    """A 5-harmonic series whose minimum is one of two minima 1.5 grid spacings apart, with a
+    maximum between them: the sampled crest is flat and its parabola vertex falls near that
+    maximum, where Newton cannot move. Before the fine search of flat crests the result was
+    the sample, 1.7e-5 above the minimum; now it is the minimum of a 400 000-point grid (whose
+    own error is < 1/2 (pi/4e5)^2 sum h^2 |P_h| ~ 1e-9)."""
+    pairs = [(0.6128431724282019, 1.9585169346978466), (-0.6685554345031849, -0.3737026456431451),
+             (-0.020688212886118544, -0.16229509952345933),
+             (-0.05086499824446594, -0.07724950986422949),
+             (0.08868856493180949, 0.001963334179369085)]
+    p = np.array([[complex(a, b) for a, b in pairs]])
+    h = np.arange(1, 6)
+    phi = np.linspace(0, 2 * np.pi, 400000, endpoint=False)
+    f = np.real(p[0] @ np.exp(1j * np.outer(h, phi)))
+    f_max, f_min = extrema(0.0, p, h)
+    assert f.min() - 1e-9 <= f_min[0] <= f.min() + 1e-12
+    assert f.max() - 1e-12 <= f_max[0] <= f.max() + 1e-9
+
+
+def test_extrema_are_exact_for_many_random_series():
+    """20 000 random series each of 5 and 20 harmonics: the max and min equal those found on a
+    grid 8x denser (128 instead of 16 samples per period of the highest harmonic), to 1e-11
+    of sum |P_h| (round-off of the Newton steps; measured <= 1.5e-12). The denser grid
+    resolves any crest the default one could misjudge. (This draw holds degenerate double
+    crests: without the fine search of flat crests the default grid missed by 4.5e-7.)"""
+    from hypoid_mbs.solvers.analytic import periodic_extrema as pe
+
+    rng = np.random.default_rng(5)
+    for n_h in (5, 20):
+        h = np.arange(1, n_h + 1)
+        p = (rng.normal(size=(20000, n_h)) + 1j * rng.normal(size=(20000, n_h))) / h
+        got = extrema(0.0, p, h)
+        old = (pe.POINTS_PER_HARMONIC, pe.MIN_POINTS)
+        try:
+            pe.POINTS_PER_HARMONIC, pe.MIN_POINTS = 8 * old[0], 8 * old[1]
+            dense = extrema(0.0, p, h)
+        finally:
+            pe.POINTS_PER_HARMONIC, pe.MIN_POINTS = old
+        scale = np.abs(p).sum(axis=1)
+        assert np.max(np.abs(got[0] - dense[0]) / scale) <= 1e-11
+        assert np.max(np.abs(got[1] - dense[1]) / scale) <= 1e-11
+
+
 def test_steady_state_outputs_are_consistent(seed, seed_model):
     """Total force = static + phasor sum; bearings = k x + c x' with x from dofs; t grid."""
     r = hm.steady_state(seed, 8000.0, cycles=3, points_per_cycle=128)

@@ -12,7 +12,11 @@ trigonometric polynomial of degree H = max h. Its extrema are found in two stage
    neighbours, then three Newton steps on f'(phi) = 0 (analytic derivatives, steps clipped to
    one grid spacing). Newton converges quadratically from an O(spacing^3) start, so the
    result is exact to round-off, and it is never below the best sample (the bound of stage
-   1 is the worst case). The tests compare with a 20 000-point grid.
+   1 is the worst case). A flat sampled crest may hide two maxima with a minimum between
+   them (a degenerate top; the vertex then lands near the minimum, where Newton cannot
+   move): such a crest is first searched on a grid 8 times finer over +-2 spacings. The
+   tests compare with a 40 000-point grid, a constructed double crest and 40 000 random
+   series against an 8 times denser grid.
 
 For a vector-valued series (a bearing force in t, r, a) the same is done on |f|^2.
 """
@@ -26,6 +30,11 @@ POINTS_PER_HARMONIC = 16
 NEWTON_STEPS = 3
 STEP_TOLERANCE = 1e-9  # rad
 WINDOW = 2  # samples either side of the best one that belong to its own crest
+# A sampled crest this flat, -(g[c-1] - 2 g[c] + g[c+1]) < FLAT_CREST spacing^2 max|g''|, may
+# hide two maxima between its samples (a degenerate top: max, min, max within ~1.5 spacings);
+# it is searched on a grid SUBSAMPLES times finer over +-WINDOW spacings before Newton.
+FLAT_CREST = 1.0 / 32.0
+SUBSAMPLES = 8
 
 
 def grid_points(harmonics: np.ndarray) -> int:
@@ -147,6 +156,30 @@ def _start(cols, lo, mid, hi, spacing):
     return (cols + np.clip(offset, -0.5, 0.5)) * spacing
 
 
+def _starts(objective, cols, lo, mid, hi, spacing, g2_max):
+    """Newton start phases and start values of the crests: the parabola vertex (:func:`_start`)
+    and the crest sample; for a flat crest (see FLAT_CREST; ``g2_max`` bounds |g''| per
+    crest) the best point of a SUBSAMPLES-times finer grid over +-WINDOW spacings instead.
+
+    Without the fine grid a degenerate top - two maxima 1.5 spacings apart with a minimum
+    between them - starts Newton at the minimum, where it cannot move (g'' > 0), and the
+    crest's sample is returned: found for random series of 5 harmonics, 1.7e-5 below the
+    maximum (5e-6 of sum |P|)."""
+    start, value = _start(cols, lo, mid, hi, spacing), mid.copy()
+    flat = np.flatnonzero(-(lo - 2 * mid + hi) < FLAT_CREST * spacing**2 * g2_max)
+    if flat.size:
+        k = WINDOW * SUBSAMPLES
+        offsets = spacing * np.arange(-k, k + 1) / SUBSAMPLES
+        phi = (cols[flat, None] * spacing + offsets).ravel()
+        g = objective(phi, np.repeat(flat, offsets.size))[0].reshape(flat.size, offsets.size)
+        j = np.argmax(g, axis=1)
+        better = g[np.arange(flat.size), j] > value[flat]
+        start[flat] = np.where(better, phi.reshape(flat.size, -1)[np.arange(flat.size), j],
+                               start[flat])
+        value[flat] = np.maximum(value[flat], g[np.arange(flat.size), j])
+    return start, value
+
+
 def _best_per_row(s: int, rows: np.ndarray, values: np.ndarray) -> np.ndarray:
     """Largest value per row; the first s entries are rows 0..s-1 in order (each row's best
     sample, always a crest), the rest are the extra crests of some rows."""
@@ -177,9 +210,15 @@ def extrema(mean: float | np.ndarray, phasors: np.ndarray,
     r_max, c_max, *v_max = _candidates(samples, bound, 1.0)
     r_min, c_min, *v_min = _candidates(samples, bound, -1.0)
     p_rows = np.concatenate([phasors[r_max], -phasors[r_min]])
-    start = np.concatenate([_start(c_max, *v_max, spacing), _start(c_min, *v_min, spacing)])
-    refined = _ascend(lambda p, sub: derivatives(p_rows[sub], harmonics, p), start,
-                      np.concatenate([v_max[1], v_min[1]]), spacing)
+
+    def objective(p, sub):
+        return derivatives(p_rows[sub], harmonics, p)
+
+    g2_max = (np.abs(p_rows) @ np.asarray(harmonics, dtype=float) ** 2)
+    start, value = _starts(objective, np.concatenate([c_max, c_min]),
+                           *(np.concatenate([a, b]) for a, b in zip(v_max, v_min, strict=True)),
+                           spacing, g2_max)
+    refined = _ascend(objective, start, value, spacing)
     k = r_max.size
     return (mean + _best_per_row(s, r_max, refined[:k]),
             mean - _best_per_row(s, r_min, refined[k:]))
@@ -213,5 +252,7 @@ def norm_max(mean: np.ndarray, phasors: np.ndarray, harmonics: np.ndarray) -> np
 
     rows, cols, lo, mid, hi = _candidates(g, bound, 1.0)
     spacing = 2 * np.pi / n
-    refined = _ascend(objective_of(rows), _start(cols, lo, mid, hi, spacing), mid, spacing)
+    objective = objective_of(rows)
+    start, value = _starts(objective, cols, lo, mid, hi, spacing, g2_max[rows])
+    refined = _ascend(objective, start, value, spacing)
     return np.sqrt(_best_per_row(g.shape[0], rows, refined))
