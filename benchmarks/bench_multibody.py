@@ -30,7 +30,7 @@ from scipy.integrate import solve_ivp
 
 import hypoid_mbs as hm
 from hypoid_mbs.mesh.excitation import mesh_excitation
-from hypoid_mbs.model.linear_model import TG, TL, TM, TP
+from hypoid_mbs.model.linear_model import TL, TM, TP
 from hypoid_mbs.solvers.multibody.builder import _sparse, build_multibody
 from hypoid_mbs.solvers.multibody.drive import (
     SpeedProfile,
@@ -105,10 +105,7 @@ def floor_per_step(scenario, rpm: float, dt: float) -> float:
     system = build_multibody(model, SpeedProfile.constant(rpm))
     mbs = system.mbs
     mesh = mbs.GetObjectNumber("mesh")
-    h_local = np.zeros(12)  # the pinion's and gear's node coordinates, as the builder orders
-    h, n_vec = model.mesh_vector, model.geometry.line_of_action
-    h_local[0:3], h_local[3], h_local[6:9], h_local[11] = n_vec, h[TP], -n_vec, h[TG]
-    hh = np.outer(h_local, h_local)
+    hh = np.outer(system.mesh_local, system.mesh_local)
     mbs.SetObjectParameter(mesh, "forceUserFunction", 0)
     mbs.SetObjectParameter(mesh, "jacobianUserFunction", 0)
     mbs.SetObjectParameter(mesh, "stiffnessMatrix", _sparse(model.mesh_stiffness * hh))

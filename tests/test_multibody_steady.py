@@ -92,10 +92,12 @@ def test_rk4_derived_step_is_capped_for_stability(seed):
     run diverges within a millisecond. The derived step is capped at half the limit, and the
     run then equals the analytic steady state (Kv - 1 and |P_1..3| within SPEC §8.3's 2 %;
     measured 0.5 %)."""
+    from hypoid_mbs.solvers.analytic.steady_state import mesh_dynamics
     from hypoid_mbs.solvers.multibody.integration import RK4_STABILITY_LIMIT
+    from hypoid_mbs.solvers.multibody.simulate import fastest_mode
 
     run = simulate_steady(seed, 500.0, integrator="rk4", steps_per_period=20, cycles=4)
-    omega_max = 2 * np.pi * 2981.3
+    omega_max = fastest_mode(mesh_dynamics(seed))
     # 0.51, not 0.5: whole steps per mesh cycle round the step by < 1 %
     assert run.complete and run.time_step <= 0.51 * RK4_STABILITY_LIMIT / omega_max
     ref = steady_state(seed, 500.0)

@@ -125,6 +125,7 @@ class MultibodySystem:
     locked: list[int]  # global ODE2 indices of the locked coordinates
     sensors: dict[str, tuple[int, int]] = field(default_factory=dict)  # member -> (q, q_t)
     phase_row: np.ndarray | None = None  # (10,): mesh phase phi = z_p (phase_row . X)
+    mesh_local: np.ndarray | None = None  # h over the mesh object's node coordinates
     user_functions: list = field(default_factory=list)  # symbolic ones, kept alive here
 
     @property
@@ -426,6 +427,7 @@ def build_multibody(model: LinearModel, profile: SpeedProfile,
     h_local[ig:ig + 3], h_local[ig + 5] = -n_vec, h[TG]
     row = np.eye(10)[TP] if options.mesh_phase == "pinion" else design_mean_weights(model)
     system.phase_row = row
+    system.mesh_local = h_local
     for j, member in enumerate(mesh_members):
         weights[6 * j + SPIN_COORDINATE[member]] = row[DOF_OF_SPIN[member]]
     force, jacobian = _mesh_user_functions(law, h_local, weights, s.gear_set.teeth_pinion)
