@@ -27,7 +27,7 @@ from hypoid_mbs.errors import HypoidInputError
 
 # Widest ratio f_max/f_min of the elastic frequencies accepted. The eigen-solver's absolute
 # error on omega^2 is ~ eps omega_max^2, so the slowest mode's relative error grows as
-# eps (f_max/f_min)^2: 1e-4 at 1e6. No real drive spans six decades (the seed: 242-2981 Hz;
+# eps (f_max/f_min)^2: 1e-4 at 1e6. No real drive spans six decades (the seed: 242-3003 Hz;
 # rigid supports with nearly free shafts, 1 N m/rad, span 5e5); a wider span means a mass,
 # inertia or stiffness off by orders of magnitude.
 MAX_FREQUENCY_SPAN = 1e6

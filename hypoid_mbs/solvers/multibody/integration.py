@@ -105,7 +105,7 @@ def stable_time_step(dt: float, integrator: str, omega_max: float) -> float:
     """A derived step ``dt``, capped for the explicit RK4 at RK4_STABLE_FRACTION of its
     stability limit for the fastest mode omega_max (rad/s): steps per period of the
     excitation alone would exceed it at low speed (500 rpm, 20 steps per period of the 3rd
-    harmonic: 182 us, against 151 us for the seed's 2981 Hz mesh mode). The trapezoidal rule
+    harmonic: 182 us, against 150 us for the seed's 3003 Hz mesh mode). The trapezoidal rule
     is A-stable: ``dt`` unchanged. A step the user gives (``time_step_s``) is never capped."""
     if integrator == "rk4" and omega_max > 0:
         return min(dt, RK4_STABLE_FRACTION * RK4_STABILITY_LIMIT / omega_max)
