@@ -47,9 +47,10 @@ def test_every_builtin_loads_by_name():
 
 def test_the_readme_runs_only_installed_scenarios():
     """Every ``hypoid-mbs COMMAND SCENARIO`` in the README names a built-in scenario (a path
-    into the checkout would not exist after ``pip install .``)."""
+    into the checkout would not exist after ``pip install .``); ``worker`` takes a scheduler's
+    address instead."""
     readme = (REPO / "README.md").read_text(encoding="utf-8")
-    named = re.findall(r"hypoid-mbs [a-z-]+ ([A-Za-z_./][\w./-]*)", readme)
+    named = re.findall(r"hypoid-mbs (?!worker )[a-z-]+ ([A-Za-z_./][\w./-]*)", readme)
     assert "contact_loss" in named
     from hypoid_mbs.studies.study_file import builtin_studies
 
