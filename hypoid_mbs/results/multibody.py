@@ -157,6 +157,12 @@ class MultibodyLoadChange(MultibodyRun):
     separations: tuple[tuple[float, float], ...] = ()
     impacts: tuple[tuple[float, float, int], ...] = ()  # (time s, force N, flank code)
     impact_window_s: float = float("nan")
+    # With a load-following mesh (LTCA tables): the torque the tables were read at in each
+    # step (the mesh's cycle-mean torque on the gear, N m) and the mean mesh stiffness k_bar
+    # there (N/m); None for one mesh throughout.
+    mesh_table_torque_nm: np.ndarray | None = None
+    mesh_mean_stiffness: np.ndarray | None = None
+    mesh_source: str = "scenario"  # the LTE's source: "scenario" or the tables' range
 
     @property
     def separation_time_s(self) -> float:

@@ -77,6 +77,7 @@ from hypoid_mbs.solvers.multibody.drive import (
     design_mean_weights,
     design_speed_controller,
 )
+from hypoid_mbs.solvers.multibody.load_following_mesh import LoadFollowing, LoadFollowingMesh
 from hypoid_mbs.solvers.multibody.mesh_element import mesh_user_functions
 from hypoid_mbs.solvers.multibody.mesh_force import MeshForceLaw
 
@@ -114,6 +115,9 @@ class MultibodyOptions:
     # Load torque over time (drive.TorqueProfile); None: the scenario's constant T_L. It
     # starts at the scenario's T_L (the static state the run starts from).
     load_torque: TorqueProfile | None = None
+    # LTE harmonics, k_bar and c read from LTCA tables at the mesh's cycle-mean torque each
+    # step (load_following_mesh); None: the one mesh of ``excitation`` throughout.
+    load_following: LoadFollowing | None = None
 
     def __post_init__(self) -> None:
         if self.mesh_phase not in MESH_PHASES:
@@ -352,6 +356,15 @@ def build_multibody(model: LinearModel, profile: SpeedProfile,
     for member in MEMBERS:
         system.ode2_index[member] = mbs.GetNodeODE2Index(system.nodes[member])
     system.locked = [system.ode2_index[mb] + i for mb in MEMBERS for i in locked_coordinates(mb)]
+    if options.load_following is not None:
+        if force_law is not None or getattr(force, "retune", None) is None:
+            raise HypoidInputError("mesh", "tables", "the Fourier/table mesh law (a replaced "
+                                   "force law cannot follow LTCA tables)")
+        follower = LoadFollowingMesh(
+            law, options.load_following, force.retune, force,
+            [system.ode2_index[mb] + i for mb in mesh_members for i in range(6)], ig + 5)
+        system.law = follower
+        mbs.SetPreStepUserFunction(follower.pre_step)
     return system
 
 

@@ -126,6 +126,8 @@ class TorqueProfile:
         """T_L(t) as T_0 + sum_i slope_i (clip(t, t_i, t_i+1) - t_i): only min/max, so
         Exudyn's symbolic functions can record it (``lower``/``upper``: their min/max)."""
         out = self.torques_nm[0]
+        if len(self.times_s) == 1:  # constant: still an expression of t for the recorder
+            return out + 0.0 * t
         for (a, b), (qa, qb) in zip(zip(self.times_s, self.times_s[1:], strict=False),
                                     zip(self.torques_nm, self.torques_nm[1:], strict=False),
                                     strict=True):

@@ -61,7 +61,6 @@ import numpy as np
 from hypoid_mbs.errors import HypoidInputError
 from hypoid_mbs.model.linear_model import TP
 from hypoid_mbs.solvers.multibody.builder import MEMBERS, MultibodySystem, locked_coordinates
-from hypoid_mbs.solvers.multibody.mesh_force import MeshForceLaw
 
 DEFAULT_STEPS_STEADY = 64
 DEFAULT_STEPS_SWEEP = 32
@@ -214,8 +213,7 @@ def linear_step(system: MultibodySystem) -> bool:
     """True if one Newton step per time step suffices (see the module doc): the linear mesh
     law (Fourier LTE, constant k_bar, no separation). Any other law (contact loss, backlash,
     k(phi), a replaced connector) iterates to the tolerance."""
-    law = system.law
-    return type(law) is MeshForceLaw and law.constant_stiffness and not law.separates
+    return bool(getattr(system.law, "linear", False))  # MeshForceLaw or a load-following one
 
 
 def _settings(end_time: float, dt: float, integrator: str,

@@ -4,6 +4,11 @@ gear nodes (12 coordinates): delta = h_local . q, the mesh phase phi = z_p (w . 
 
 They run at every residual evaluation, so they loop only over the non-zero entries (math on
 scalars, not numpy), and the common linear case is unrolled (:func:`_fast_linear_mesh`).
+
+Each returned force function carries ``retune(re, im, k_bar, c)`` (None where the law cannot
+be retuned): a load-following mesh (:mod:`load_following_mesh`) calls it once per step, before
+the step, to set the LTE harmonics, k_bar and c interpolated at the mesh load; it rebinds the
+closure's cells, so the per-call code of a fixed mesh is unchanged.
 """
 
 from __future__ import annotations
@@ -61,6 +66,7 @@ def mesh_user_functions(law: MeshForceLaw, h_local: np.ndarray, phase_weights: n
         _, k, c = state(q, q_t)
         return (f_ode2 * k + f_ode2_t * c) * hh
 
+    force.retune = getattr(force_of, "retune", None)
     return force, jacobian
 
 
@@ -98,6 +104,11 @@ def _two_flank_mesh(drive_of, coast_of, h_local: np.ndarray, hc_local: np.ndarra
         (_, kd, cd), (_, kc, cc) = state(q, q_t)
         return (f_ode2 * kd + f_ode2_t * cd) * hh + (f_ode2 * kc + f_ode2_t * cc) * hc
 
+    def retune(re_new, im_new, k_new: float, c_new: float) -> None:
+        drive_of.retune(re_new, im_new, k_new, c_new)
+        coast_of.retune(re_new, im_new, k_new, c_new)
+    force.retune = (retune if getattr(drive_of, "retune", None)
+                    and getattr(coast_of, "retune", None) else None)
     return force, jacobian
 
 
@@ -162,4 +173,17 @@ def _fast_linear_mesh(law: MeshForceLaw, h_local: np.ndarray, phase_weights: np.
     def jacobian(mbs, t, item, q, q_t, f_ode2, f_ode2_t):
         return (f_ode2 * k + f_ode2_t * c) * hh  # as in _mesh_user_functions
 
+    def retune(re_new, im_new, k_new: float, c_new: float) -> None:
+        """New c_h (the same orders), k_bar and c between steps (a load-following mesh):
+        the cells ``force`` and ``jacobian`` read are rebound, so the per-call code (and its
+        cost) is that of the fixed mesh."""
+        nonlocal a1, a2, a3, b1, b2, b3, higher, k, c
+        a_new, b_new = [0.0] * (len(a)), [0.0] * (len(b))
+        for order, x, y in zip(orders, re_new, im_new, strict=True):
+            a_new[order] += float(x)
+            b_new[order] += float(y)
+        a1, a2, a3, b1, b2, b3 = a_new[1], a_new[2], a_new[3], b_new[1], b_new[2], b_new[3]
+        higher = [(order, a_new[order], b_new[order]) for order in range(4, top + 1)]
+        k, c = float(k_new), float(c_new)
+    force.retune = retune
     return force, jacobian

@@ -72,6 +72,12 @@ class MeshForceLaw:
         return self.contact_loss or self.backlash is not None
 
     @property
+    def linear(self) -> bool:
+        """The linear law (constant k_bar, no separation): one Newton update per step
+        suffices (:func:`~hypoid_mbs.solvers.multibody.integration.linear_step`)."""
+        return self.constant_stiffness and not self.separates
+
+    @property
     def constant_stiffness(self) -> bool:
         """A Fourier LTE has k = k_bar; other sources may vary k(phi)."""
         return type(self.excitation) is MeshExcitation
@@ -106,6 +112,14 @@ class MeshForceLaw:
                     e += a * cn - b * sn
                     de -= n * (a * sn + b * cn)
                 return e, de, k_bar
+
+            def retune(re_new, im_new, k_new: float) -> None:
+                """New c_h (same orders) and k_bar between steps (a load-following mesh):
+                the closure's cells are rebound, so ``error`` runs the same code."""
+                nonlocal k_bar
+                terms[:] = list(zip(orders, re_new, im_new, strict=True))
+                k_bar = k_new
+            error.retune = retune
             return error
 
         def error_generic(phi: float) -> tuple[float, float, float]:
@@ -132,18 +146,22 @@ class MeshForceLaw:
 
     def force(self, delta: np.ndarray, delta_t: np.ndarray, phi: np.ndarray,
               phi_t: np.ndarray, delta_c: np.ndarray | None = None,
-              delta_c_t: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+              delta_c_t: np.ndarray | None = None, *,
+              mesh: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
+              ) -> tuple[np.ndarray, np.ndarray]:
         """Signed Fn = F_drive - F_coast and the contact state (DRIVE, SEPARATED, COAST) for
         arrays of states; ``delta_c``, ``delta_c_t`` (h_c^T X, h_c^T X') are needed with
-        backlash."""
-        e, de, k = self.unloaded_error(phi)
+        backlash. ``mesh`` = (e, de/dphi, k, c) per sample replaces this law's own (a mesh
+        whose LTE, k_bar and c follow the load, :mod:`load_following_mesh`)."""
+        e, de, k = self.unloaded_error(phi) if mesh is None else mesh[:3]
+        c = self.damping if mesh is None else mesh[3]
         gap = np.asarray(delta, dtype=float) - e
         rate = np.asarray(delta_t, dtype=float) - de * phi_t
-        fn = k * gap + self.damping * rate
+        fn = k * gap + c * rate
         state = np.full(gap.shape, DRIVE)
         if self.separates:
             eps = CONTACT_SMOOTHING
-            fn = np.maximum(np.where(gap > eps, fn, _onset(k, self.damping, gap, rate, eps)), 0.0)
+            fn = np.maximum(np.where(gap > eps, fn, _onset(k, c, gap, rate, eps)), 0.0)
             state = np.where(fn > 0.0, DRIVE, SEPARATED)
             if self.backlash is not None:
                 if delta_c is None or delta_c_t is None:
@@ -152,7 +170,7 @@ class MeshForceLaw:
                 rho = self.coast_error_ratio
                 gap_c = np.asarray(delta_c, dtype=float) + rho * e - self.backlash
                 rate_c = np.asarray(delta_c_t, dtype=float) + rho * de * phi_t
-                fc = np.maximum(_onset(k, self.damping, gap_c, rate_c, eps), 0.0)
+                fc = np.maximum(_onset(k, c, gap_c, rate_c, eps), 0.0)
                 state = np.where(fc > 0.0, COAST, state)
                 fn = fn - fc
         return fn, state
@@ -180,6 +198,12 @@ def scalar_force(law: MeshForceLaw) -> callable:
         if not separates:
             return k * gap + c * rate, k, c
         return _unilateral(k, c, gap, rate, eps)
+
+    def retune(re_new, im_new, k_new: float, c_new: float) -> None:
+        nonlocal c
+        error.retune(re_new, im_new, k_new)
+        c = c_new
+    force.retune = getattr(error, "retune", None) and retune
     return force
 
 
@@ -195,6 +219,12 @@ def scalar_coast_force(law: MeshForceLaw) -> callable | None:
     def force(delta_c: float, delta_c_t: float, phi: float, phi_t: float):
         e, de, k = error(phi)
         return _unilateral(k, c, delta_c + rho * e - b, delta_c_t + rho * de * phi_t, eps)
+
+    def retune(re_new, im_new, k_new: float, c_new: float) -> None:
+        nonlocal c
+        error.retune(re_new, im_new, k_new)
+        c = c_new
+    force.retune = getattr(error, "retune", None) and retune
     return force
 
 

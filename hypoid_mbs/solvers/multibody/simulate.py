@@ -24,7 +24,7 @@ import math
 import numpy as np
 
 from hypoid_mbs.errors import HypoidInputError, SolverError
-from hypoid_mbs.mesh.load_dependence import scenario_at_torque
+from hypoid_mbs.mesh.load_dependence import TorqueTables, scenario_at_torque
 from hypoid_mbs.model.linear_model import GEAR_TRANSLATIONS, PINION_TRANSLATIONS, TG, TP
 from hypoid_mbs.model.mesh_dynamics import MeshDynamics, check_speed, mesh_dynamics
 from hypoid_mbs.parameters.scenario import Scenario
@@ -56,6 +56,11 @@ from hypoid_mbs.solvers.multibody.integration import (
     planned_steps,
     stable_time_step,
     time_step,
+)
+from hypoid_mbs.solvers.multibody.load_following_mesh import (
+    LoadFollowing,
+    LoadFollowingMesh,
+    MeshLoadTable,
 )
 
 SETTLE_RESIDUAL = 1e-3  # steady runs: start transient left at the window
@@ -129,7 +134,12 @@ def _common(system: MultibodySystem, raw: RawRun, kind: str, evaluated: np.ndarr
     delta = X @ h
     w = system.phase_row
     h_c = model.geometry.coast_mesh_vector
-    fn, contact = law.force(delta, V @ h, z_p * (X @ w), z_p * (V @ w), X @ h_c, V @ h_c)
+    phi = z_p * (X @ w)
+    args = (delta, V @ h, phi, z_p * (V @ w), X @ h_c, V @ h_c)
+    if isinstance(law, LoadFollowingMesh):  # each sample with the coefficients it ran with
+        fn, contact = law.law.force(*args, mesh=law.mesh_arrays(raw.t, phi))
+    else:
+        fn, contact = law.force(*args)
     speed = V[:, TP] / RPM
     forces = {}
     for member, dofs in MEMBER_DOFS.items():
@@ -384,6 +394,23 @@ def _impacts(t, fn, state, separations, window):
     return tuple(out)
 
 
+def _check_tables(tables: TorqueTables | None, load: TorqueProfile):
+    """The mesh at the profile's first torque; refuses a profile outside the tables (their
+    own range check, unless they extrapolate) or reaching T_L <= 0 without coast rows."""
+    if tables is None:
+        raise HypoidInputError("tables", None, "LTCA tables at several torques "
+                               "(torque_tables) for mesh = 'tables'")
+    torques = np.asarray(tables.torques_nm, dtype=float)
+    if min(load.torques_nm) <= 0.0 and not np.any(torques < 0.0):
+        raise HypoidInputError(
+            "tables", f"drive rows only ({torques[0]:g}..{torques[-1]:g} N m)",
+            f"coast rows (torque_nm < 0) for a profile reaching T_L = "
+            f"{min(load.torques_nm):g} N m: the coast flank's LTE and stiffness are missing")
+    for torque in (min(load.torques_nm), max(load.torques_nm)):
+        tables.excitation(torque)  # raises outside the tabulated range
+    return tables.excitation(load.initial)
+
+
 def simulate_load_change(scenario: Scenario, speed_rpm: float, load: TorqueProfile, *,
                          settle_time_s: float | None = None,
                          steps_per_period: int = DEFAULT_STEPS_STEADY,
@@ -392,7 +419,8 @@ def simulate_load_change(scenario: Scenario, speed_rpm: float, load: TorqueProfi
                          controller_bandwidth_hz: float | None = None,
                          mesh_phase: str = "pinion", integrator: str = "trapezoidal",
                          progress: Progress | None = None, raise_on_failure: bool = True,
-                         max_steps: int | None = None) -> MultibodyLoadChange:
+                         max_steps: int | None = None, mesh: str = "scenario",
+                         tables: TorqueTables | None = None) -> MultibodyLoadChange:
     """Steady set speed with the load torque following ``load`` (:class:`TorqueProfile`,
     which starts at T_L > 0 on the drive flank: the run starts from that static state), then
     ``settle_time_s`` (default: the start transient's decay to 1 %) after its last point.
@@ -401,6 +429,13 @@ def simulate_load_change(scenario: Scenario, speed_rpm: float, load: TorqueProfi
     load after the teeth cross the backlash (separation, impact). Kv per mesh cycle is taken
     against the carrying flank's quasi-static force at the cycle's torque
     (:class:`MultibodyLoadChange`). Failure as :func:`simulate_steady`.
+
+    ``mesh``: "scenario" (default: one mesh, the scenario's LTE or ``excitation``,
+    throughout) or "tables": the LTE harmonics, k_bar and c follow the LTCA ``tables``
+    (:class:`~hypoid_mbs.mesh.load_dependence.TorqueTables`) at the mesh's cycle-mean torque,
+    updated every step (:mod:`~hypoid_mbs.solvers.multibody.load_following_mesh`). The
+    profile must lie within the tabulated torques (unless the tables extrapolate), and a
+    profile reaching T_L <= 0 needs coast rows (torque_nm < 0) in them.
     """
     n = check_speed(speed_rpm)
     if not load.initial > 0.0:
@@ -414,6 +449,17 @@ def simulate_load_change(scenario: Scenario, speed_rpm: float, load: TorqueProfi
     options = dataclasses.replace(
         _options(contact_loss, backlash_um, controller_bandwidth_hz, mesh_phase),
         load_torque=load)
+    if mesh == "tables":
+        if excitation is not None:
+            raise HypoidInputError("excitation", excitation.source if hasattr(
+                excitation, "source") else excitation, "none with mesh = 'tables' (the "
+                "tables give the mesh at every torque)")
+        excitation = _check_tables(tables, load)
+    elif mesh != "scenario":
+        raise HypoidInputError("mesh", mesh, "'scenario' (one mesh throughout) or 'tables' "
+                               "(LTCA tables followed at the mesh load)")
+    elif tables is not None:
+        raise HypoidInputError("tables", tables.sources, "only with mesh = 'tables'")
     scenario = scenario_at_torque(scenario, load.initial)
     md = mesh_dynamics(scenario, excitation)
     if settle is None:
@@ -422,6 +468,13 @@ def simulate_load_change(scenario: Scenario, speed_rpm: float, load: TorqueProfi
     dt = _fixed_speed_step(md, f_m, time_step_s, steps_per_period, integrator)
     end = load.end_time + settle
     check_work(planned_steps(end, dt), max_steps, "load torque profile", load.times_s)
+    if mesh == "tables":
+        t_lo, t_hi = float(tables.torques_nm[0]), float(tables.torques_nm[-1])
+        if tables.extrapolate:
+            t_lo, t_hi = min(t_lo, *load.torques_nm), max(t_hi, *load.torques_nm)
+        options = dataclasses.replace(options, load_following=LoadFollowing(
+            MeshLoadTable.from_tables(tables, t_lo, t_hi),
+            max(1, round(1.0 / (f_m * dt))), load.initial))
     system = _build(md, SpeedProfile.constant(n), options, excitation)
     raw = integrate(system, end, dt, progress, integrator)
     fields = _common(system, raw, "load_change", np.ones(raw.t.size, bool))
@@ -444,7 +497,13 @@ def simulate_load_change(scenario: Scenario, speed_rpm: float, load: TorqueProfi
         speeds.append(float(np.mean(fields["speed_rpm"][a:b])))
         kv.append(float(np.max(carried)) / (abs(q) / lever[q > 0]))
     gaps = _separations(t, state)
-    result = MultibodyLoadChange(
+    following = {}
+    if isinstance(system.law, LoadFollowingMesh):
+        mesh_torque, rows = system.law.history(t)
+        following = dict(mesh_table_torque_nm=mesh_torque,
+                         mesh_mean_stiffness=rows[:, 2 * system.law.spec.table.harmonics],
+                         mesh_source=system.law.spec.table.source)
+    result = MultibodyLoadChange(**following,
         **fields, speed=n, torque_profile_times=load.times_s,
         torque_profile_torques=load.torques_nm, torque_nm=torque, cycle_times_s=np.array(times),
         cycle_torques_nm=np.array(torques), cycle_speeds_rpm=np.array(speeds),
