@@ -175,3 +175,46 @@ def test_table_mesh_refusals(seed, loaded):
         simulate_load_change(seed, 1000.0, RAMP, mesh="tables")
     with pytest.raises(HypoidInputError, match="mesh"):
         simulate_load_change(seed, 1000.0, RAMP, mesh="tooth_pairs")
+
+
+def _csv(path, amplitudes_um, stiffness):
+    """An LTCA-style table: LTE over one mesh cycle (3 harmonics) and its mesh stiffness."""
+    phase = np.linspace(0.0, 360.0, 48, endpoint=False)
+    lte = sum(a * np.cos((n + 1) * np.radians(phase) + 0.3 * n)
+              for n, a in enumerate(amplitudes_um))
+    rows = [f"{p:.6f},{v:.9f},{stiffness:.6e}" for p, v in zip(phase, lte, strict=True)]
+    path.write_text("\n".join(["phase_deg,lte_um,stiffness_n_per_m", *rows]) + "\n")
+    return f"{path}"
+
+
+def test_load_command_follows_tables_and_records_k_bar(seed, tmp_path):
+    from click.testing import CliRunner
+
+    from hypoid_mbs.cli.main import main
+    from hypoid_mbs.mesh.load_dependence import torque_tables
+    from hypoid_mbs.outputs.recording.load_change import (
+        MESH_STIFFNESS_ENTITY,
+        MESH_TORQUE_ENTITY,
+    )
+    from hypoid_mbs.outputs.review import read_entities
+
+    low = _csv(tmp_path / "low.csv", [1.5, 0.5, 0.2], 2.2e8)
+    high = _csv(tmp_path / "high.csv", [2.5, 0.7, 0.3], 2.7e8)
+    table_args = ["--mesh", "tables", "--table", f"500={low}", "--table", f"3000={high}"]
+    r = CliRunner().invoke(main, ["load", "seed", "--profile", "0.0:1000,0.02:2500",
+                                  "--settle", "0.01", *table_args,
+                                  "--record-dir", str(tmp_path)])
+    assert r.exit_code == 0, r.output
+    assert "mesh followed the LTCA tables at 500..3000 N m" in r.output
+    (path,) = tmp_path.glob("*.rrd")
+    got = read_entities(path, {MESH_TORQUE_ENTITY, MESH_STIFFNESS_ENTITY})
+    torque, k = got[MESH_TORQUE_ENTITY].scalars(), got[MESH_STIFFNESS_ENTITY].scalars()
+    assert torque[0] == pytest.approx(1000.0) and torque[-1] == pytest.approx(2500.0, rel=0.01)
+    tables = torque_tables({500.0: low, 3000.0: high}, seed.gear_set.teeth_pinion,
+                           seed.stiffness.mesh_mean)
+    # the recorded k_bar is the tables' (scipy PCHIP) at the recorded torque
+    for j in (0, len(k) // 2, -1):
+        assert k[j] == pytest.approx(tables.excitation(float(torque[j])).mean_stiffness,
+                                     rel=1e-9)
+    bad = CliRunner().invoke(main, ["load", "seed", "--kind", "reversal", *table_args])
+    assert bad.exit_code == 2 and "coast rows" in bad.output

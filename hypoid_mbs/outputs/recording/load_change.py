@@ -1,7 +1,8 @@
 """Recording of an Exudyn run under a changing load torque: the time series of every solver
 sample (mesh force, speed, DOFs, bearing forces, contact state with the flank in contact),
 the load torque itself and the Kv of every mesh cycle against the carrying flank's
-quasi-static force."""
+quasi-static force; with a mesh that follows LTCA tables also the torque they were read at
+and the mean mesh stiffness k_bar there, over time."""
 
 from __future__ import annotations
 
@@ -22,6 +23,10 @@ from hypoid_mbs.parameters.scenario import Scenario
 from hypoid_mbs.results.multibody import SEPARATED, MultibodyLoadChange
 
 LOAD_ENTITY = "speed/load_torque_nm"  # beside the speed: both are the drive's set points
+# A mesh following LTCA tables: the torque they were read at (beside T_L) and its k_bar
+# (beside the mesh stiffness k(phi) of the start torque's mesh)
+MESH_TORQUE_ENTITY = "speed/mesh_table_torque_nm"
+MESH_STIFFNESS_ENTITY = "mesh/mean_stiffness_followed_n_per_m"
 
 
 def write_load_change(s: Scenario, run: MultibodyLoadChange, *, model: LinearModel,
@@ -44,6 +49,12 @@ def write_load_change(s: Scenario, run: MultibodyLoadChange, *, model: LinearMod
                            contact_codes(run, fn))
         rec.scalars(LOAD_ENTITY, run.torque_nm, index_columns(t), "load torque T_L (N m)",
                     (200, 60, 60))
+        if run.mesh_table_torque_nm is not None:  # the mesh followed LTCA tables
+            rec.scalars(MESH_TORQUE_ENTITY, run.mesh_table_torque_nm, index_columns(t),
+                        "torque the LTCA tables were read at: cycle-mean mesh torque (N m)",
+                        (60, 160, 60))
+            rec.scalars(MESH_STIFFNESS_ENTITY, run.mesh_mean_stiffness, index_columns(t),
+                        "mean mesh stiffness k_bar from the tables (N/m)", (120, 60, 160))
         kv = np.asarray(run.kv, float)
         if kv.size:
             rec.scalars("kv/exudyn", kv, index_columns(np.asarray(run.cycle_times_s)),

@@ -19,6 +19,11 @@ def load_change_lines(run: MultibodyLoadChange) -> list[str]:
                                                                   strict=True))
     lines = [f"load torque profile at {run.speed:g} rpm: {points}; run to {t[-1]:.3f} s"
              + ("" if run.complete else f" (stopped early: {run.message})")]
+    if run.mesh_mean_stiffness is not None:
+        k, q = np.asarray(run.mesh_mean_stiffness), np.asarray(run.mesh_table_torque_nm)
+        lines.append(f"mesh followed the {run.mesh_source} at its cycle-mean torque "
+                     f"({np.min(q):.4g} to {np.max(q):.4g} N m): k_bar {np.min(k):.4g} to "
+                     f"{np.max(k):.4g} N/m")
     if np.size(run.kv):
         lines.append(f"Kv per mesh cycle (vs the carrying flank's |T_L| / |lambda_g|): "
                      f"{np.min(run.kv):.4f} to {np.max(run.kv):.4f} over "
