@@ -160,8 +160,14 @@ def test_energy_balance_through_the_impact_with_the_table_mesh(seed):
     model = hm.linear_model(seed.replace(load=dataclasses.replace(seed.load,
                                                                   load_torque=500.0)))
     residual, lost = _energy_residual(run, model)
-    # as for the fixed mesh (test_load_change): far below the dissipated energy
+    # as for the fixed mesh (test_load_change): far below the dissipated energy ...
     assert residual < 0.01 * lost
+    # ... and the integration's own residual, second order although the coefficients are
+    # set from the previous step: 4x smaller at dt/2 (a first-order lag error would give 2x)
+    fine = simulate_load_change(seed, 1000.0, REVERSAL, backlash_um=BACKLASH_UM,
+                                settle_time_s=0.05, mesh="tables", tables=tables,
+                                time_step_s=run.time_step / 2)
+    assert _energy_residual(fine, model)[0] < residual / 3.0
 
 
 def test_table_mesh_refusals(seed, loaded):
