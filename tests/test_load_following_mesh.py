@@ -3,7 +3,7 @@ each step), checked against independent results:
 
 - a torque-independent table (the scenario's LTE and k_bar at every torque) reproduces the
   fixed mesh bit for bit (the same arithmetic runs in the same order: the coefficients are
-  rebound to the same floats), steady and through a ramp;
+  rebound to the same floats), steady, through a ramp and through a reversal;
 - a slow torque ramp with a load-dependent table follows the analytic Kv of the linear model
   rebuilt at each cycle's torque (its k_bar, c and LTE from the same tables, through
   ``mesh_at_torque``) within 1 %;
@@ -48,8 +48,8 @@ def _tables(seed, torques, lte_factors, stiffness_factors) -> TorqueTables:
 
 @pytest.fixture(scope="module")
 def flat(seed):
-    """The scenario's own mesh at every torque."""
-    return _tables(seed, [250.0, 1500.0, 4000.0], [1.0] * 3, [1.0] * 3)
+    """The scenario's own mesh at every torque, drive and coast."""
+    return _tables(seed, [-1000.0, 250.0, 1500.0, 4000.0], [1.0] * 4, [1.0] * 4)
 
 
 @pytest.fixture(scope="module")
@@ -64,13 +64,16 @@ def loaded(seed):
     return _tables(seed, LOADED_TORQUES, LOADED_LTE, LOADED_STIFFNESS)
 
 
-@pytest.mark.parametrize("profile", [TorqueProfile((0.0,), (1500.0,)),
-                                     TorqueProfile.ramp(1000.0, 2000.0, 0.04, t_start=0.01)],
-                         ids=["steady", "ramp"])
-def test_torque_independent_table_is_the_fixed_mesh(seed, flat, profile):
-    fixed = simulate_load_change(seed, SPEED, profile, settle_time_s=0.02)
+@pytest.mark.parametrize(("profile", "backlash_um"), [
+    (TorqueProfile((0.0,), (1500.0,)), None),
+    (TorqueProfile.ramp(1000.0, 2000.0, 0.04, t_start=0.01), None),
+    (REVERSAL, BACKLASH_UM)],  # the two-flank connector, Newton to its tolerance
+    ids=["steady", "ramp", "reversal"])
+def test_torque_independent_table_is_the_fixed_mesh(seed, flat, profile, backlash_um):
+    fixed = simulate_load_change(seed, SPEED, profile, settle_time_s=0.02,
+                                 backlash_um=backlash_um)
     follow = simulate_load_change(seed, SPEED, profile, settle_time_s=0.02, mesh="tables",
-                                  tables=flat)
+                                  tables=flat, backlash_um=backlash_um)
     # bit-identical states: the per-call code and its floats are the fixed mesh's
     assert np.array_equal(follow.dofs, fixed.dofs)
     assert np.array_equal(follow.velocities, fixed.velocities)

@@ -150,7 +150,7 @@ class LoadFollowingMesh:
         self.times: list[float] = [0.0]
         self.torques: list[float] = [min(max(spec.initial_torque_nm, spec.table.lower),
                                          spec.table.upper)]
-        self.rows: list[np.ndarray] = [start]
+        self.rows: list[list[float]] = [start]
         self._set(start)
 
     # the interface of a force law (builder, integration, simulate)
