@@ -172,10 +172,10 @@ class LoadFollowingMesh:
         """Exudyn's PreStepUserFunction: T_m at the converged state of the step just done
         (the mesh's own force function, with the coefficients that state was computed
         with), the running mean T_hat, and the table's row at T_hat for the next step."""
-        data, window, slot = mbs.systemData, self._window, self._slot
-        q = data.GetODE2Coordinates(copy=False)[self._coordinates].tolist()
-        q_t = data.GetODE2Coordinates_t(copy=False)[self._coordinates].tolist()
-        newest = float(self._force(mbs, t, 0, q, q_t)[self._gear_spin])
+        data, window, slot, part = mbs.systemData, self._window, self._slot, self._coordinates
+        q = data.GetODE2Coordinates(copy=False)[part].tolist()
+        q_t = data.GetODE2Coordinates_t(copy=False)[part].tolist()
+        newest = self._force(mbs, t, 0, q, q_t)[self._gear_spin]
         # running sum of the window, re-summed exactly once per cycle (no drift)
         self._sum += newest - window[slot]
         window[slot] = newest
@@ -186,7 +186,7 @@ class LoadFollowingMesh:
         torque = min(max(self._sum / len(window), table.lower), table.upper)
         row = table.at(torque)
         self._set(row)
-        self.times.append(float(t))
+        self.times.append(t)
         self.torques.append(torque)
         self.rows.append(row)
         return True

@@ -173,17 +173,23 @@ def _fast_linear_mesh(law: MeshForceLaw, h_local: np.ndarray, phase_weights: np.
     def jacobian(mbs, t, item, q, q_t, f_ode2, f_ode2_t):
         return (f_ode2 * k + f_ode2_t * c) * hh  # as in _mesh_user_functions
 
+    contiguous = orders == list(range(1, top + 1))
+
     def retune(re_new, im_new, k_new: float, c_new: float) -> None:
-        """New c_h (the same orders), k_bar and c between steps (a load-following mesh):
+        """New c_h (the same orders, as floats), k_bar and c between steps (a load-following mesh):
         the cells ``force`` and ``jacobian`` read are rebound, so the per-call code (and its
         cost) is that of the fixed mesh."""
         nonlocal a1, a2, a3, b1, b2, b3, higher, k, c
-        a_new, b_new = [0.0] * (len(a)), [0.0] * (len(b))
-        for order, x, y in zip(orders, re_new, im_new, strict=True):
-            a_new[order] += float(x)
-            b_new[order] += float(y)
+        if contiguous:  # orders 1..H, the excitation's: c_n at index n - 1
+            a_new, b_new = [0.0, *re_new, 0.0, 0.0], [0.0, *im_new, 0.0, 0.0]
+        else:
+            a_new, b_new = [0.0] * len(a), [0.0] * len(b)
+            for order, x, y in zip(orders, re_new, im_new, strict=True):
+                a_new[order] += x
+                b_new[order] += y
         a1, a2, a3, b1, b2, b3 = a_new[1], a_new[2], a_new[3], b_new[1], b_new[2], b_new[3]
-        higher = [(order, a_new[order], b_new[order]) for order in range(4, top + 1)]
-        k, c = float(k_new), float(c_new)
+        if higher:
+            higher = [(order, a_new[order], b_new[order]) for order in range(4, top + 1)]
+        k, c = k_new, c_new
     force.retune = retune
     return force, jacobian
