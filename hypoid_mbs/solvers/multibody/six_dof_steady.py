@@ -88,8 +88,8 @@ def six_dof_steady(scenario: Scenario, speed_rpm: float, *, record_cycles: int =
     q = np.zeros((t.size, system.T.shape[1]))
     q_t = np.zeros_like(q)
     for member, (coords, rates) in zip(members, data, strict=True):
-        i0 = 6 * sorted(system.nodes, key=lambda m: int(system.nodes[m])).index(member)
-        q[:, i0:i0 + 6], q_t[:, i0:i0 + 6] = coords[last, 1:7], rates[last, 1:7]
+        i0, width = system.ode2_index[member], coords.shape[1] - 1
+        q[:, i0:i0 + width], q_t[:, i0:i0 + width] = coords[last, 1:], rates[last, 1:]
     X, X_t = q @ system.T.T, q_t @ system.T.T
     h = model.mesh_vector
     rot = np.exp(1j * np.multiply.outer(w_m * t, harmonics))  # (N, H)
