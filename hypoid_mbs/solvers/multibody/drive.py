@@ -177,9 +177,14 @@ def design_mean_weights(model: LinearModel) -> np.ndarray:
 
 def design_speed_controller(model: LinearModel, lowest_elastic_hz: float,
                             bandwidth_hz: float | None = None,
-                            damping_ratio: float = DEFAULT_CONTROLLER_DAMPING
-                            ) -> SpeedController:
-    """k_c = J (2 pi f_c)^2, c_c = 2 zeta_c sqrt(k_c J)."""
+                            damping_ratio: float = DEFAULT_CONTROLLER_DAMPING,
+                            spin_dofs: tuple[int, int, int, int] = (TM, TP, TG, TL),
+                            inertia: float | None = None,
+                            feed_forward: float | None = None) -> SpeedController:
+    """k_c = J (2 pi f_c)^2, c_c = 2 zeta_c sqrt(k_c J). ``spin_dofs``: where theta_m,
+    theta_p, theta_g, theta_L sit in the model's X; ``inertia`` and ``feed_forward``: J
+    and T_ff if not :func:`chain_inertia` and the model's input torque (a model whose
+    members' inertias are not the scenario's)."""
     limit = MAX_BANDWIDTH_FRACTION * lowest_elastic_hz
     f_c = DEFAULT_BANDWIDTH_FRACTION * lowest_elastic_hz if bandwidth_hz is None else bandwidth_hz
     if not (math.isfinite(f_c) and 0 < f_c <= limit):
@@ -188,8 +193,8 @@ def design_speed_controller(model: LinearModel, lowest_elastic_hz: float,
     if not (math.isfinite(damping_ratio) and 0.3 <= damping_ratio <= 2.0):
         raise HypoidInputError("controller_damping_ratio", damping_ratio,
                                "0.3 ... 2 (a well-damped loop)")
-    inertia = chain_inertia(model)
-    weights = design_mean_weights(model)[[TM, TP, TG, TL]]
+    inertia = chain_inertia(model) if inertia is None else inertia
+    weights = design_mean_weights(model)[list(spin_dofs)]
     k_c = inertia * (2 * math.pi * f_c) ** 2
     return SpeedController(weights, inertia, k_c, 2 * damping_ratio * math.sqrt(k_c * inertia),
-                           model.input_torque)
+                           model.input_torque if feed_forward is None else feed_forward)

@@ -60,7 +60,7 @@ import numpy as np
 
 from hypoid_mbs.errors import HypoidInputError
 from hypoid_mbs.model.linear_model import TP
-from hypoid_mbs.solvers.multibody.builder import MEMBERS, MultibodySystem, locked_coordinates
+from hypoid_mbs.solvers.multibody.builder import MEMBERS, MultibodySystem
 from hypoid_mbs.solvers.multibody.mesh_force import MeshForceLaw
 
 DEFAULT_STEPS_STEADY = 64
@@ -245,19 +245,20 @@ def _read(system: MultibodySystem) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     q = np.zeros((n, T.shape[1]))
     v = np.zeros_like(q)
     for m in MEMBERS:
-        i0 = system.ode2_index[m]
-        q[:, i0:i0 + 6] = data[m][0][:n, 1:7]
-        v[:, i0:i0 + 6] = data[m][1][:n, 1:7]
+        i0, width = system.ode2_index[m], data[m][0].shape[1] - 1  # 6, or 1 (a spin node)
+        q[:, i0:i0 + width] = data[m][0][:n, 1:]
+        v[:, i0:i0 + width] = data[m][1][:n, 1:]
     return t, q @ T.T, v @ T.T
 
 
 def _locked_motion(system: MultibodySystem, n: int) -> np.ndarray:
-    """Per sample, max |q_i| over the locked coordinates (the builder's stiff locks hold them
-    at exactly 0 while nothing forces them; see builder)."""
+    """Per sample, max |q_i| over the locked coordinates ``system.locked`` (the builder's
+    stiff locks hold them at exactly 0 while nothing forces them; see builder)."""
     mbs = system.mbs
     moved = np.zeros(n)
     for member in MEMBERS:
-        locked = [1 + i for i in locked_coordinates(member)]  # column 0 is t
+        i0 = system.ode2_index[member]
+        locked = [1 + i - i0 for i in system.locked if 0 <= i - i0 < 6]  # column 0 is t
         if locked:
             q = np.asarray(mbs.GetSensorStoredData(system.sensors[member][0]))[:n, locked]
             moved = np.maximum(moved, np.max(np.abs(q), axis=1))
@@ -304,7 +305,8 @@ def _first_bad(system: MultibodySystem, t: np.ndarray, X: np.ndarray, V: np.ndar
 
 def integrate(system: MultibodySystem, end_time: float, dt: float,
               progress: Progress | None = None, integrator: str = "trapezoidal",
-              step_for: Callable[[float], float] | None = None) -> RawRun:
+              step_for: Callable[[float], float] | None = None,
+              initial_accelerations: bool = True) -> RawRun:
     """Run the system from t = 0 to ``end_time`` (see module doc).
 
     Fixed step ~``dt`` (end_time / round(end_time / dt)), or, with ``step_for``, the step
@@ -314,7 +316,9 @@ def integrate(system: MultibodySystem, end_time: float, dt: float,
     The run is cut into chunks of ~CHUNK_STEPS steps, each continuing from the last state and
     acceleration of the previous one (seamless for the one-step integrators used); between
     chunks every new sample is checked and progress is reported. No Python runs per step
-    beyond the user functions of the model.
+    beyond the user functions of the model. ``initial_accelerations=False``: the start is
+    at rest in the accelerations (an equilibrium, turning steadily), so Exudyn's initial
+    solve M a = f is skipped (a system with a massless coordinate cannot do it).
     """
     dt = check_time_step(dt)
     if integrator not in INTEGRATORS:
@@ -326,8 +330,8 @@ def integrate(system: MultibodySystem, end_time: float, dt: float,
         step_for = _constant(dt)
     ss = _settings(end_time, dt, integrator, linear_step(system))
     ti = ss.timeIntegration
-    limit = (ABSURD_DEFLECTION_FACTOR * abs(system.model.static_mesh_deflection)
-             + ABSURD_DEFLECTION_FLOOR)
+    static_deflection = float(system.model.mesh_vector @ system.model.static_state)
+    limit = ABSURD_DEFLECTION_FACTOR * abs(static_deflection) + ABSURD_DEFLECTION_FLOOR
     parts: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
     t_now, smallest, reason = 0.0, math.inf, ""
     start = time.perf_counter()
@@ -342,7 +346,8 @@ def integrate(system: MultibodySystem, end_time: float, dt: float,
                 t_next = end_time
             smallest = min(smallest, (t_next - t_now) / k)
             ti.startTime, ti.endTime, ti.numberOfSteps = t_now, t_next, k
-            ti.generalizedAlpha.computeInitialAccelerations = not parts
+            first_chunk = not parts
+            ti.generalizedAlpha.computeInitialAccelerations = initial_accelerations and first_chunk
             error = ""
             try:
                 mbs.SolveDynamic(ss, updateInitialValues=True)

@@ -270,12 +270,9 @@ def kv_envelope(phi: np.ndarray, fn: np.ndarray, speed_rpm: np.ndarray, f_bar: f
     return speeds, kv, kv_min
 
 
-def _sweep(kind: str, scenario: Scenario, rpm_from: float, rpm_to: float, duration_s: float,
-           lead_in_s: float | None, steps_per_period: int, time_step_s: float | None,
-           contact_loss: bool, backlash_um: float | None, excitation,
-           controller_bandwidth_hz: float | None, mesh_phase: str, integrator: str,
-           progress: Progress | None, raise_on_failure: bool,
-           max_steps: int | None = None) -> MultibodySweep:
+def check_sweep(kind: str, rpm_from: float, rpm_to: float, duration_s: float,
+                lead_in_s: float | None) -> tuple[float, float, float, float | None]:
+    """The sweep's speeds (rpm), ramp time and lead-in (s, None: derived), checked."""
     a = check_speed(rpm_from, "rpm_from")
     b = check_speed(rpm_to, "rpm_to")
     if kind == "runup" and not b > a:
@@ -283,7 +280,31 @@ def _sweep(kind: str, scenario: Scenario, rpm_from: float, rpm_to: float, durati
     if kind == "coastdown" and not b < a:
         raise HypoidInputError("rpm_to", rpm_to, f"< rpm_from = {rpm_from} for a coast-down")
     duration = _check_positive(duration_s, "duration_s", "s")
-    lead_in = _check_positive(lead_in_s, "lead_in_s", "s", allow_zero=True)
+    return a, b, duration, _check_positive(lead_in_s, "lead_in_s", "s", allow_zero=True)
+
+
+def sweep_step_rule(profile: SpeedProfile, teeth_pinion: int, harmonic: int,
+                    steps_per_period: int, integrator: str, omega_max: float):
+    """step_for(t0) of :func:`integrate` for a sweep: ``steps_per_period`` per period of
+    harmonic ``harmonic`` held at the chunk's highest set speed (its start or end), within
+    the integrator's stability limit for the fastest mode omega_max (rad/s)."""
+    def at(t: float) -> float:
+        return stable_time_step(time_step(teeth_pinion * profile.omega(t) / RPM / 60.0,
+                                          harmonic, steps_per_period), integrator, omega_max)
+
+    def step_for(t0: float) -> float:
+        h = at(t0)
+        return min(h, at(t0 + CHUNK_STEPS * h))
+    return step_for
+
+
+def _sweep(kind: str, scenario: Scenario, rpm_from: float, rpm_to: float, duration_s: float,
+           lead_in_s: float | None, steps_per_period: int, time_step_s: float | None,
+           contact_loss: bool, backlash_um: float | None, excitation,
+           controller_bandwidth_hz: float | None, mesh_phase: str, integrator: str,
+           progress: Progress | None, raise_on_failure: bool,
+           max_steps: int | None = None) -> MultibodySweep:
+    a, b, duration, lead_in = check_sweep(kind, rpm_from, rpm_to, duration_s, lead_in_s)
     options = _options(contact_loss, backlash_um, controller_bandwidth_hz, mesh_phase)
     md = mesh_dynamics(scenario, excitation)
     if lead_in is None:
@@ -296,16 +317,8 @@ def _sweep(kind: str, scenario: Scenario, rpm_from: float, rpm_to: float, durati
           if time_step_s is not None
           else stable_time_step(time_step(md.teeth_pinion * max(a, b) / 60.0, harmonic,
                                           steps_per_period), integrator, omega_max))
-    step_for = None
-    if time_step_s is None:
-        def step_for(t0: float) -> float:
-            """Steps per period held at the chunk's highest set speed (its start or end)."""
-            def at(t: float) -> float:
-                return stable_time_step(
-                    time_step(md.teeth_pinion * profile.omega(t) / RPM / 60.0, harmonic,
-                              steps_per_period), integrator, omega_max)
-            h = at(t0)
-            return min(h, at(t0 + CHUNK_STEPS * h))
+    step_for = None if time_step_s is not None else sweep_step_rule(
+        profile, md.teeth_pinion, harmonic, steps_per_period, integrator, omega_max)
     check_work(planned_steps(lead_in + duration, dt, step_for), max_steps, "duration_s",
                duration_s)
     system = _build(md, profile, options, excitation)

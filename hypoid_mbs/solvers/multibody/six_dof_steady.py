@@ -37,13 +37,18 @@ STEPS_PER_PERIOD = 64  # per period of the highest harmonic (trapezoidal error ~
 NEWTON_RELATIVE_TOLERANCE = 1e-6
 
 
-def settle_time(model: SixDofModel) -> float:
-    """SETTLE_DECAYS / min(-Re lambda) over the complex modes (s)."""
+def decay_rate(model: SixDofModel) -> float:
+    """sigma_min = min(-Re lambda) over the complex modes without gyroscopics (1/s)."""
     free = model.free
     sub = np.ix_(free, free)
     modes = complex_modes(model.M[sub], model.K[sub], model.C[sub],
                           (model.elastic_omega2, model.elastic_shapes[free]))
-    return SETTLE_DECAYS / float(np.min(-modes.eigenvalues.real))
+    return float(np.min(-modes.eigenvalues.real))
+
+
+def settle_time(model: SixDofModel) -> float:
+    """SETTLE_DECAYS / min(-Re lambda) over the complex modes (s)."""
+    return SETTLE_DECAYS / decay_rate(model)
 
 
 def six_dof_steady(scenario: Scenario, speed_rpm: float, *, record_cycles: int = 8,
@@ -74,6 +79,9 @@ def six_dof_steady(scenario: Scenario, speed_rpm: float, *, record_cycles: int =
     ti.adaptiveStep = False
     ti.verboseMode = 0
     ti.generalizedAlpha.spectralRadius = 1.0
+    # rigid turning at rest in the accelerations (no load, no tilt rates: no gyroscopic
+    # moment); the LTE node is massless, so Exudyn could not solve for them
+    ti.generalizedAlpha.computeInitialAccelerations = False
     ti.newton.relativeTolerance = NEWTON_RELATIVE_TOLERANCE
     ss.solution.file.write = False
     ss.solution.sensors.writePeriod = 0.0

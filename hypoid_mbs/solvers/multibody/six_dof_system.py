@@ -32,9 +32,15 @@ constraints cost ~30 % of a step: the constraints' reaction forces and algebraic
   force and moment at the mean point), and the two shafts (the model's k and c between
   theta_m and theta_p, theta_g and theta_L); with a drive, also the speed controller's rows
   (:mod:`six_dof_runup`);
-- the LTE, if given: its load (k_bar e(phi) + c e'(phi)) h_q on the pinion's and gear's
-  coordinates, phi = z_p Omega_p t at a constant speed or z_p theta_ref(t) of a speed
-  profile (the rigid mesh phase the analytic solver uses).
+- the LTE, if given, phi = z_p Omega_p t at a constant speed or z_p theta_ref(t) of a speed
+  profile (the rigid mesh phase the analytic solver uses): the mesh spring then runs through
+  a massless one-coordinate LTE node s, k1 (h^T q - s) and k2 s to ground (k1 = k2 =
+  2 k_bar: in series k_bar), with the load L(t) = 2 (k_bar e + c e') on s. s is in
+  equilibrium at every step, s = (k1 h^T q + L) / (k1 + k2), so the force on the members is
+  -(k_bar h^T q - k_bar e - c e') h exactly, the analytic model's; but the LTE, an
+  expression of t with its harmonics, is evaluated once per residual instead of once per
+  non-zero entry of h (12 loads: that was 3/4 of the time of a step). A massless coordinate
+  has no initial acceleration to solve for: the runs start at rest in the accelerations.
 
 Without a drive and load the chain floats free, as the analytic model's K.
 """
@@ -65,6 +71,9 @@ esym = exu.symbolic
 MEMBERS = ("input", "pinion", "gear", "output")  # node order
 SPIN_ONLY = ("input", "output")  # one-coordinate nodes
 DOF_OF_SPIN = {"input": TM, "output": TL}
+# The mesh spring in a time run: k1 between h^T q and the LTE node, k2 from it to ground, both
+# LTE_SPRING x k_bar (in series: k_bar; module docstring)
+LTE_SPRING = 2.0
 # The system is built turned by TURN about the global Z axis (see the module docstring).
 TURN = math.pi / 4
 
@@ -126,8 +135,13 @@ class SixDofMultibody:
         return tinv.T @ A @ tinv
 
     def coordinates(self, X: np.ndarray) -> np.ndarray:
-        """Node coordinates q for DOFs X (velocities alike)."""
-        return np.linalg.solve(self.T, X)
+        """Node coordinates q for DOFs X (velocities alike); the LTE node, if there is one,
+        where the mesh spring alone puts it, k1 h^T X / (k1 + k2) (the LTE's own load enters
+        from the first step on)."""
+        q = np.linalg.solve(self.T, X)
+        if "lte" in self.nodes:
+            q = np.append(q, 0.5 * (self.model.mesh_vector @ X))
+        return q
 
     velocities = coordinates
 
@@ -217,17 +231,30 @@ def build_six_dof_multibody(model: SixDofModel, excitation=None,
     # Mesh and shafts in one constant element: delta = h^T X = h_q . q (the mesh fixed in
     # space at P, as the linear model's), shafts on the spins.
     k_shaft, c_shaft = shaft_matrices(model)
-    K = T.T @ (k_shaft + model.mesh_stiffness * np.outer(model.mesh_vector,
-                                                          model.mesh_vector)) @ T
-    D = T.T @ (c_shaft + model.mesh_damping * np.outer(model.mesh_vector,
-                                                        model.mesh_vector)) @ T
+    h = model.mesh_vector
+    k_bar = model.mesh_stiffness
+    K = T.T @ (k_shaft + (0.0 if excitation is not None else k_bar) * np.outer(h, h)) @ T
+    D = T.T @ (c_shaft + model.mesh_damping * np.outer(h, h)) @ T
     if drive is not None:
         drive(system, K, D)
+    items = [nodes[x] for x in MEMBERS]
+    if excitation is not None:
+        # The mesh spring through the LTE node s (module docstring): k1 = k2 = 2 k_bar.
+        nodes["lte"] = mbs.AddNode(ei.NodeGenericODE2(
+            referenceCoordinates=[0.0], initialCoordinates=[0.0],
+            initialCoordinates_t=[0.0], numberOfODE2Coordinates=1))
+        items.append(nodes["lte"])
+        ode2["lte"] = size
+        g = np.append(h_q, -1.0)
+        K = np.pad(K, (0, 1)) + LTE_SPRING * k_bar * np.outer(g, g)
+        K[size, size] += LTE_SPRING * k_bar
+        D = np.pad(D, (0, 1))
+        size += 1
     mbs.AddObject(ei.ObjectGenericODE2(
-        name="mesh and shafts", nodeNumbers=[nodes[x] for x in MEMBERS],
+        name="mesh and shafts", nodeNumbers=items,
         massMatrix=np.zeros((size, size)), stiffnessMatrix=K, dampingMatrix=D))
     if excitation is not None:
-        system.user_functions += _lte_loads(system, excitation, pinion_speed)
+        system.user_functions.append(_lte_load(system, excitation, pinion_speed))
     mbs.Assemble()
     for member in MEMBERS:  # the numbering assumed above
         assert mbs.GetNodeODE2Index(nodes[member]) == ode2[member]
@@ -252,19 +279,19 @@ def _mesh_angle(pinion_speed: float | SpeedProfile):
     return (lambda t: spin * t), (lambda t: spin)
 
 
-def _lte_loads(system: SixDofMultibody, excitation, pinion_speed) -> list:
-    """The LTE's load (k_bar e(t) + c e'(t)) h_q with the rigid mesh phase phi = z_p
-    theta(t), e = Re sum_h c_h e^{i h phi} (the analytic solver's excitation): one
-    LoadCoordinate per non-zero entry of h_q, its value h_i times a symbolic function of t
-    (recorded into an expression tree Exudyn evaluates in C++: ~10x the steps per second of
-    a Python user function; a scalar of t, clear of Exudyn 1.13's crash on vectors of 8+
-    coordinates). Returns the symbolic functions, which must outlive the system."""
+def _lte_load(system: SixDofMultibody, excitation, pinion_speed):
+    """The LTE's load L(t) = (k1 + k2) / k1 (k_bar e + c e') = 2 (k_bar e + c e') on the
+    LTE node, phi = z_p theta(t), e = Re sum_h c_h e^{i h phi} (the analytic solver's
+    excitation): a symbolic function of t (recorded into an expression tree Exudyn evaluates
+    in C++: ~10x the steps per second of a Python user function), which must outlive the
+    system (returned)."""
     model, mbs = system.model, system.mbs
     z_p = model.scenario.gear_set.teeth_pinion
     terms = [(float(h) * z_p, complex(c)) for h, c in zip(excitation.harmonics,
                                                          excitation.coefficients, strict=True)]
     k, c_mesh = model.mesh_stiffness, model.mesh_damping
     angle, rate = _mesh_angle(pinion_speed)
+    gain = (LTE_SPRING + LTE_SPRING) / LTE_SPRING
 
     def lte_force(mbs, t, load):
         theta, omega = angle(t), rate(t)
@@ -273,17 +300,10 @@ def _lte_loads(system: SixDofMultibody, excitation, pinion_speed) -> list:
             ce, se = esym.cos(hz * theta), esym.sin(hz * theta)
             f = f + k * (ch.real * ce - ch.imag * se) - c_mesh * hz * omega * (
                 ch.real * se + ch.imag * ce)
-        return load * f
+        return gain * f
 
-    kept = []
-    owner = {system.ode2_index[x] + i: (x, i) for x in ("pinion", "gear") for i in range(6)}
-    for col, (member, i) in owner.items():
-        h_i = float(system.mesh_vector[col])
-        if h_i == 0.0:
-            continue
-        symbolic = CreateSymbolicUserFunction(mbs, lte_force, "loadUserFunction",
-                                              itemTypeName="LoadCoordinate")
-        kept.append(symbolic)
-        mbs.AddLoad(ei.LoadCoordinate(markerNumber=marker(system, member, i), load=h_i,
-                                      loadUserFunction=symbolic))
-    return kept
+    symbolic = CreateSymbolicUserFunction(mbs, lte_force, "loadUserFunction",
+                                          itemTypeName="LoadCoordinate")
+    mbs.AddLoad(ei.LoadCoordinate(markerNumber=marker(system, "lte"),
+                                  loadUserFunction=symbolic))
+    return symbolic
