@@ -1,6 +1,12 @@
 """``hypoid-mbs run``, the main job: geometry, static state, modes, the analytic Kv curve and
 a short Exudyn run-up against it, recorded. The whole text report is printed before any file
-is written (:class:`~hypoid_mbs.cli.saving.Outputs`)."""
+is written (:class:`~hypoid_mbs.cli.saving.Outputs`).
+
+A scenario with a ``[layout]`` (built-in ``final_drive``) runs the 14-DOF chain instead:
+geometry, bearings and their static loads, modes with the gyroscopic whirl split, Kv and each
+bearing's dynamic factor, the misalignment at the mesh, the DTE, and Exudyn's run-up of the
+14-DOF system against the analytic 14-DOF Kv, recorded
+(:mod:`hypoid_mbs.outputs.recording.six_dof_runup`)."""
 
 from __future__ import annotations
 
@@ -31,6 +37,9 @@ SCENARIO = click.argument("scenario", default="seed", required=False)
 def run(scenario: str, recording: RecordingTarget) -> None:
     """The main job: geometry report, static state, mode table, Kv curve, short Exudyn run-up."""
     s = load_scenario(scenario)
+    if s.layout is not None:
+        run_six_dof(s, recording)
+        return
     model = linear_model(s)
     modal = modal_analysis(model)
     click.echo(f"Scenario {s.name}: {s.description}")
@@ -60,4 +69,50 @@ def run(scenario: str, recording: RecordingTarget) -> None:
     click.echo(kv_files(kv, saved, stem))
     summary = saved.write("the recording", lambda: record(recording)) if recording.enabled \
         else None
+    click.echo(recording_message(summary, recording))
+
+
+def run_six_dof(s, recording: RecordingTarget) -> None:
+    """The main job on the 14-DOF model of a scenario with a ``[layout]`` (module docstring):
+    the analytic chain, then the main job's short Exudyn run-up of the 14-DOF system against
+    the analytic 14-DOF Kv (+ the ramp's inertia load)."""
+    import numpy as np
+
+    from hypoid_mbs.cli.options import option_speeds
+    from hypoid_mbs.cli.sixdof import six_dof_analysis
+    from hypoid_mbs.model.six_dof_model import six_dof_model
+    from hypoid_mbs.outputs.reports.multibody import sweep_report
+    from hypoid_mbs.results.comparison import runup_comparison
+    from hypoid_mbs.solvers.analytic.six_dof import six_dof_curve
+    from hypoid_mbs.solvers.multibody.six_dof_runup import simulate_six_dof_runup
+
+    model = six_dof_model(s)
+    p = MAIN_JOB_RUNUP
+    _, _, _, text = six_dof_analysis(s, model, option_speeds(p["rpm_from"], p["rpm_to"], 400))
+    click.echo(f"Scenario {s.name}: {s.description} (14-DOF model: members on their "
+               "bearings)")
+    click.echo(report.geometry_report(model.geometry))
+    click.echo(text)
+    ramp = f"14-DOF run-up {p['rpm_from']:g}->{p['rpm_to']:g} rpm"
+    with SimulationProgress(ramp, ramp=(p["rpm_from"], p["rpm_to"], p["duration_s"])) as progress:
+        runup = simulate_six_dof_runup(s, p["rpm_from"], p["rpm_to"], p["duration_s"],
+                                       progress=progress)
+    # the analytic companion: a grid over the run's speeds plus its own Kv speeds exactly
+    grid = np.union1d(np.linspace(p["rpm_from"], p["rpm_to"], 400), runup.kv_speeds_rpm)
+    comparison = runup_comparison(model, runup, six_dof_curve(s, grid, bearings=False))
+    d = comparison.deviation
+    lines = [sweep_report(runup).replace("(Exudyn,", "(Exudyn 14-DOF,", 1)]
+    if d is not None:
+        lines.append(f"  largest deviation of the envelope from the analytic 14-DOF Kv + ramp "
+                     f"load: {d.value:+.4f} ({100 * d.relative:+.2f} %) at {d.at:.0f} rpm "
+                     "(a fast ramp crosses a lightly damped resonance before it builds up)")
+    click.echo("\n".join(lines))
+    summary = None
+    if recording.enabled:
+        from hypoid_mbs.outputs.recording.six_dof_runup import write_six_dof_runup
+
+        saved = Outputs()
+        summary = saved.write("the recording", lambda: write_six_dof_runup(
+            s, model, runup, comparison=comparison, report=text + "\n" + "\n".join(lines),
+            target=recording, notes=run_notes(recording)))
     click.echo(recording_message(summary, recording))

@@ -86,6 +86,24 @@ def steady_check(s, speed_rpm: float) -> str:
     return "\n".join(lines)
 
 
+def six_dof_analysis(s, model, speeds: np.ndarray, gyroscopic: bool = True):
+    """The analytic 14-DOF chain over ``speeds``: the curve, the 10-DOF Kv beside it, the
+    attributed peaks and the report (bearings, whirl, Kv and bearing factors, misalignment,
+    DTE, peaks)."""
+    top = float(np.max(speeds))
+    curve = six_dof_curve(s, speeds, gyroscopic=gyroscopic, refine_dte=True)
+    ten = dynamic_load_factor(s, speeds, bearings=False)
+    f_rest = whirl_frequencies(model, [0.0])[0]
+    f_top, scores = whirl_scores(model, top if gyroscopic else 0.0)
+    f_ten = np.sqrt(linear_model(s).elastic_omega2) / (2 * np.pi)
+    peaks = attributed_peaks(model, curve)
+    report = "\n".join([
+        bearing_report(model),
+        whirl_report(f_rest, f_top, scores, top, f_ten, mode_energies(model)),
+        curve_report(curve, ten.kv), dte_report(curve), peaks_report(peaks)])
+    return curve, ten, peaks, report
+
+
 @click.command()
 @click.argument("scenario", default="final_drive", required=False)
 @speed_options()
@@ -109,16 +127,9 @@ def sixdof(scenario: str, from_rpm: float, to_rpm: float, points: int, gyroscopi
     speeds = option_speeds(from_rpm, to_rpm, points)
     s = load_scenario(scenario)
     model = six_dof_model(s)
-    curve = six_dof_curve(s, speeds, gyroscopic=gyroscopic, refine_dte=True)
-    ten = dynamic_load_factor(s, speeds, bearings=False)
+    curve, ten, peaks, report = six_dof_analysis(s, model, speeds, gyroscopic)
     f_rest = whirl_frequencies(model, [0.0])[0]
-    f_top, scores = whirl_scores(model, to_rpm if gyroscopic else 0.0)
-    f_ten = np.sqrt(linear_model(s).elastic_omega2) / (2 * np.pi)
-    peaks = attributed_peaks(model, curve)
-    report = "\n".join([
-        f"Scenario {s.name}: {s.description}", bearing_report(model),
-        whirl_report(f_rest, f_top, scores, to_rpm, f_ten, mode_energies(model)),
-        curve_report(curve, ten.kv), dte_report(curve), peaks_report(peaks)])
+    report = f"Scenario {s.name}: {s.description}\n{report}"
     click.echo(report)
     # the layout is part of this output's name (the 10-DOF names leave it out)
     path = plot_file or logs_directory() / figure_name(s, "sixdof", {
