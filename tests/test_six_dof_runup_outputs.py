@@ -1,0 +1,71 @@
+"""The 14-DOF run-up's recording, read back with rerun's own reader, and ``hypoid-mbs run``:
+the 14-DOF chain for a scenario with a layout, the seed's 10-DOF output unchanged."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+import hypoid_mbs as hm
+from hypoid_mbs.model.six_dof_model import six_dof_model
+from hypoid_mbs.outputs.recording.six_dof_runup import write_six_dof_runup
+from hypoid_mbs.outputs.recording.target import RecordingTarget
+from hypoid_mbs.outputs.review import read_entities, review
+from hypoid_mbs.results.comparison import runup_comparison
+from hypoid_mbs.solvers.analytic.six_dof import six_dof_curve
+from hypoid_mbs.solvers.multibody.six_dof_runup import simulate_six_dof_runup
+
+
+@pytest.fixture(scope="module")
+def recorded(tmp_path_factory):
+    s = hm.load_scenario("final_drive")
+    model = six_dof_model(s)
+    run = simulate_six_dof_runup(s, 1700.0, 1800.0, 0.05, lead_in_s=0.01)
+    grid = np.union1d(np.linspace(1700.0, 1800.0, 50), run.kv_speeds_rpm)
+    comparison = runup_comparison(model, run, six_dof_curve(s, grid, bearings=False))
+    folder = tmp_path_factory.mktemp("sixrun")
+    summary = write_six_dof_runup(s, model, run, comparison=comparison, report="text",
+                                  target=RecordingTarget(directory=folder))
+    (path,) = folder.rglob("*.rrd")
+    return path, run, comparison, summary
+
+
+def test_series_read_back_are_the_result_arrays(recorded):
+    """Scalars are stored as float64: the arrays handed in come back exactly."""
+    path, run, comparison, _ = recorded
+    data = read_entities(path, {"kv/exudyn", "kv/analytic_plus_ramp_load", "bearing_force",
+                                "misalignment/translation_um", "mesh_force"})
+    assert np.array_equal(data["kv/exudyn"].scalars(), run.kv)
+    assert np.array_equal(data["kv/analytic_plus_ramp_load"].scalars(), comparison.reference)
+    assert np.array_equal(data["mesh_force"].scalars(), run.mesh_force)
+    forces = np.column_stack([np.linalg.norm(f[:, :3], axis=1)
+                              for f in run.bearing_forces.values()])
+    assert np.array_equal(data["bearing_force"].matrix(), forces)
+    assert np.array_equal(data["misalignment/translation_um"].matrix(),
+                          1e6 * run.misalignment[:, :3])
+
+
+def test_review_accepts_it(recorded):
+    path, run, comparison, summary = recorded
+    back = review(path)
+    assert back == summary
+    assert back.kv_exudyn == pytest.approx(float(np.max(run.kv)), rel=0, abs=0)
+    assert back.ramp_load == comparison.ramp_load
+
+
+def test_seed_run_prints_the_10dof_numbers(monkeypatch):
+    """``run seed`` (no [layout]) stays the 10-DOF job: its Kv summary line is the 10-DOF
+    analytic API's (computed here directly), and no 14-DOF text appears. The run-up is
+    replaced by a stub failure so the test stays short: the analytic part is printed before."""
+    from hypoid_mbs.cli import run as run_cli
+    from hypoid_mbs.cli.kv import kv_results
+    from hypoid_mbs.errors import SolverError
+
+    def stop(*args, **kwargs):
+        raise SolverError("stub: run-up skipped in this test")
+    monkeypatch.setattr(run_cli, "main_job_runup", stop)
+    out = CliRunner().invoke(run_cli.run, ["seed", "--no-record"])
+    expected = kv_results(hm.load_scenario("seed")).summary
+    assert expected in out.output
+    assert "14-DOF" not in out.output
