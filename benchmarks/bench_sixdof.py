@@ -15,7 +15,10 @@ Timed, best of ``--repeat``, model build excluded (done once per scenario):
 
 Target (issue 20): 2. under 0.5 s for 10 000 speeds on this machine class; the ratio 2./1.
 is what carries over between machines. ``--exudyn`` also times Exudyn's steady run of the
-spinning 14-DOF system at 2000 rpm (steps per second: what a run-up would cost). The 10-DOF
+spinning 14-DOF system at 2000 rpm, and the 1-s run-up 500 -> 12 000 rpm of the 14-DOF
+system (``simulate_six_dof_runup``) against the 10-DOF one (``simulate_runup``, the seed),
+both measured in this run (issue 20's target: the 14-DOF run-up in at most 3 s here, the
+10-DOF one taking 1.5 s: a ratio of 2). The 10-DOF
 curve is the seed's, the 14-DOF one the scenario's (default final_drive: the seed's gear
 set on its layout; both 3 LTE harmonics).
 """
@@ -88,6 +91,22 @@ def main() -> None:
         run = six_dof_steady(scenario, 2000.0)
         print(f"Exudyn 14-DOF steady run at 2000 rpm: {run.steps} steps in "
               f"{run.wall_time_s:.2f} s, {run.steps / run.wall_time_s:.0f} steps/s")
+        from hypoid_mbs.solvers.multibody.simulate import simulate_runup
+        from hypoid_mbs.solvers.multibody.six_dof_runup import simulate_six_dof_runup
+
+        rows = []
+        for label, fn, sc in (("10-DOF (seed)", simulate_runup, seed),
+                              (f"14-DOF ({args.scenario})", simulate_six_dof_runup, scenario)):
+            cpu = time.process_time()
+            r = fn(sc, 500.0, 12000.0, 1.0)
+            rows.append((label, r.wall_time_s, time.process_time() - cpu, r.steps))
+        print("| 1-s run-up 500 -> 12 000 rpm | wall (s) | CPU (s) | steps | steps/s (wall) |")
+        print("|---|---|---|---|---|")
+        for label, wall, cpu, steps in rows:
+            print(f"| {label} | {wall:.2f} | {cpu:.2f} | {steps} | {steps / wall:.0f} |")
+        print(f"14-DOF / 10-DOF run-up time: {rows[1][1] / rows[0][1]:.2f}x wall, "
+              f"{rows[1][2] / rows[0][2]:.2f}x CPU (target <= 2x: 3 s against 1.5 s); load "
+              f"{os.getloadavg()[0]:.1f}")
 
 
 if __name__ == "__main__":
