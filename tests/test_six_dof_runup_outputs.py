@@ -69,3 +69,29 @@ def test_seed_run_prints_the_10dof_numbers(monkeypatch):
     expected = kv_results(hm.load_scenario("seed")).summary
     assert expected in out.output
     assert "14-DOF" not in out.output
+
+
+def test_run_final_drive_runs_the_14dof_chain(monkeypatch, tmp_path):
+    """``run final_drive`` (a scenario with a layout): the 14-DOF report, Exudyn's 14-DOF
+    run-up (shortened here) whose envelope peak is that of the API called directly with the
+    same arguments (deterministic), the bearing and misalignment tables, and a recording
+    review accepts."""
+    from hypoid_mbs.cli import run as run_cli
+    from hypoid_mbs.outputs.reports.multibody import sweep_report
+
+    short = {"rpm_from": 1700.0, "rpm_to": 1800.0, "duration_s": 0.05}
+    monkeypatch.setattr(run_cli, "MAIN_JOB_RUNUP", short)
+    monkeypatch.chdir(tmp_path)
+    out = CliRunner().invoke(run_cli.run, ["final_drive", "--record-dir", str(tmp_path)])
+    assert out.exit_code == 0, out.output
+    text = out.output
+    for part in ("Bearings: static load", "whirl", "Misalignment at the mesh",
+                 "bearing forces over the ramp", "largest deviation of the envelope"):
+        assert part in text
+    run = simulate_six_dof_runup(hm.load_scenario("final_drive"), *short.values())
+    peak_line = sweep_report(run).splitlines()[1]
+    assert peak_line in text
+    for name in run.bearing_forces:
+        assert name in text
+    (path,) = tmp_path.rglob("*.rrd")
+    assert review(path).kv_exudyn == pytest.approx(run.peak_kv, rel=1e-12)

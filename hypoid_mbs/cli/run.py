@@ -11,6 +11,7 @@ bearing's dynamic factor, the misalignment at the mesh, the DTE, and Exudyn's ru
 from __future__ import annotations
 
 import click
+import numpy as np
 
 from hypoid_mbs.cli.kv import kv_files, kv_results
 from hypoid_mbs.cli.progress import SimulationProgress
@@ -76,8 +77,6 @@ def run_six_dof(s, recording: RecordingTarget) -> None:
     """The main job on the 14-DOF model of a scenario with a ``[layout]`` (module docstring):
     the analytic chain, then the main job's short Exudyn run-up of the 14-DOF system against
     the analytic 14-DOF Kv (+ the ramp's inertia load)."""
-    import numpy as np
-
     from hypoid_mbs.cli.options import option_speeds
     from hypoid_mbs.cli.sixdof import six_dof_analysis
     from hypoid_mbs.model.six_dof_model import six_dof_model
@@ -106,6 +105,7 @@ def run_six_dof(s, recording: RecordingTarget) -> None:
         lines.append(f"  largest deviation of the envelope from the analytic 14-DOF Kv + ramp "
                      f"load: {d.value:+.4f} ({100 * d.relative:+.2f} %) at {d.at:.0f} rpm "
                      "(a fast ramp crosses a lightly damped resonance before it builds up)")
+    lines.append(runup_loads_report(runup))
     click.echo("\n".join(lines))
     summary = None
     if recording.enabled:
@@ -116,3 +116,29 @@ def run_six_dof(s, recording: RecordingTarget) -> None:
             s, model, runup, comparison=comparison, report=text + "\n" + "\n".join(lines),
             target=recording, notes=run_notes(recording)))
     click.echo(recording_message(summary, recording))
+
+
+MISALIGNMENT_ROWS = (("delta E", 1e6, "um"), ("delta P", 1e6, "um"), ("delta G", 1e6, "um"),
+                     ("delta Sigma", 1e3, "mrad"))
+
+
+def runup_loads_report(runup) -> str:
+    """Each bearing's largest force over the ramp (Exudyn, static part included) beside its
+    static value, and the misalignment's range over the ramp."""
+    ramp = runup.t >= runup.t[-1] - runup.duration_s
+    speed = runup.speed_rpm[ramp]
+    lines = ["  bearing forces over the ramp (t, r, a on the housing, Exudyn):",
+             f"  {'bearing':<18}{'static |F| (N)':>15}{'max |F| (N)':>13}{'at (rpm)':>10}"]
+    for name, force in runup.bearing_forces.items():
+        size = np.linalg.norm(force[ramp][:, :3], axis=1)
+        k = int(np.argmax(size))
+        static = float(np.linalg.norm(runup.static_bearing_forces[name][:3]))
+        lines.append(f"  {name:<18}{static:15.0f}{size[k]:13.0f}{speed[k]:10.0f}")
+    lines.append("  misalignment at the mesh over the ramp (static at the load, min .. max):")
+    mis = runup.misalignment[ramp]
+    for (label, scale, unit), static, column in zip(MISALIGNMENT_ROWS,
+                                                    runup.static_misalignment, mis.T,
+                                                    strict=True):
+        lines.append(f"  {label:<12}{scale * static:+10.3f} {unit:<4}  {scale * column.min():+.3f} "
+                     f".. {scale * column.max():+.3f} {unit}")
+    return "\n".join(lines)
