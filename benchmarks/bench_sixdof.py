@@ -105,7 +105,8 @@ def main() -> None:
         for label, wall, cpu, steps in rows:
             print(f"| {label} | {wall:.2f} | {cpu:.2f} | {steps} | {steps / wall:.0f} |")
         print(f"14-DOF / 10-DOF run-up time: {rows[1][1] / rows[0][1]:.2f}x wall, "
-              f"{rows[1][2] / rows[0][2]:.2f}x CPU (target <= 2x: 3 s against 1.5 s); load "
+              f"{rows[1][2] / rows[0][2]:.2f}x CPU (target <= 2x: 3 s against 1.5 s); "
+              f"14-DOF run-up <= 3 s: {'met' if rows[1][1] <= 3.0 else 'not met'} at load "
               f"{os.getloadavg()[0]:.1f}")
 
 
