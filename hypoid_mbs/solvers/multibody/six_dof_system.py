@@ -48,6 +48,7 @@ Without a drive and load the chain floats free, as the analytic model's K.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import exudyn as exu
@@ -140,7 +141,7 @@ class SixDofMultibody:
         from the first step on)."""
         q = np.linalg.solve(self.T, X)
         if "lte" in self.nodes:
-            q = np.append(q, 0.5 * (self.model.mesh_vector @ X))
+            q = np.append(q, 0.5 * (self.model.mesh_vector @ X))  # k1 / (k1 + k2), k1 = k2
         return q
 
     velocities = coordinates
@@ -165,7 +166,8 @@ def shaft_matrices(model: SixDofModel) -> tuple[np.ndarray, np.ndarray]:
 
 def build_six_dof_multibody(model: SixDofModel, excitation=None,
                             pinion_speed: float | SpeedProfile = 0.0,
-                            drive=None) -> SixDofMultibody:
+                            drive: Callable[[SixDofMultibody, np.ndarray, np.ndarray], None]
+                            | None = None) -> SixDofMultibody:
     """Assemble the Exudyn system of ``model`` (module docstring); with ``excitation`` (an
     object with ``harmonics`` and complex ``coefficients``, m) the mesh carries its LTE at
     the rigid mesh phase of ``pinion_speed`` (rad/s, or a :class:`SpeedProfile`).
