@@ -30,6 +30,7 @@ class MeshExcitation:
     coefficients: np.ndarray  # complex, shape (H,), metres
     mean_stiffness: float  # k_bar, N/m
     source: str = "fourier"
+    flank: str = "drive"  # the flank it was measured on: the model is built on it
 
     @property
     def harmonics(self) -> np.ndarray:

@@ -14,7 +14,21 @@ their units:
 * optionally ``stiffness_n_per_m``: the mesh stiffness k(phi); its mean becomes k_bar (the
   analytic solver keeps k constant: a loaded TE already contains k(phi) under load).
 
+* optionally the mesh point ``mesh_point_x_mm, mesh_point_y_mm, mesh_point_z_mm`` and the
+  line of action ``line_of_action_x, line_of_action_y, line_of_action_z`` (a unit vector per
+  row, to 1e-3: exported cosines are rounded), in the frame of
+  :mod:`hypoid_mbs.geometry.pitch_cones` (gear axis Z, pinion axis X, offset along Y), all
+  three of a group or none. They are read, checked and carried with the table (their mean
+  over the cycle, per torque); the linear model keeps the geometry's mean point and line of
+  action.
+
 Lines starting with ``#`` are comments. At least 8 data rows, numbers only.
+
+**Tables at several torques in one file** (:func:`read_torque_tables`): the same columns
+plus ``torque_nm``, the load torque T_L on the output at which each row was computed
+(> 0: drive flank, < 0: coast flank; |T_L| within load_torque_nm's range). The rows of each
+torque form one table over one mesh cycle, checked as above; row order between torques is
+free, within a torque the angles increase.
 
 The LTE is fitted by least squares to LTE(phi) = a_0 + Re sum_{n=1..H} c_n e^{i n phi}
 (exact for a table sampled from a Fourier series of degree <= H, uniform or not). By default
@@ -37,12 +51,18 @@ from pathlib import Path
 import numpy as np
 
 from hypoid_mbs.errors import HypoidInputError
-from hypoid_mbs.parameters.scenario import Excitation, Stiffness, read_text_file
+from hypoid_mbs.parameters.scenario import Excitation, Load, Stiffness, read_text_file
 
 ANGLE_COLUMNS = ("phase_deg", "roll_angle_deg")
 LTE_COLUMN = "lte_um"
 STIFFNESS_COLUMN = "stiffness_n_per_m"
-KNOWN_COLUMNS = (*ANGLE_COLUMNS, LTE_COLUMN, STIFFNESS_COLUMN)
+MESH_POINT_COLUMNS = ("mesh_point_x_mm", "mesh_point_y_mm", "mesh_point_z_mm")
+LINE_OF_ACTION_COLUMNS = ("line_of_action_x", "line_of_action_y", "line_of_action_z")
+TORQUE_COLUMN = "torque_nm"
+KNOWN_COLUMNS = (*ANGLE_COLUMNS, LTE_COLUMN, STIFFNESS_COLUMN, *MESH_POINT_COLUMNS,
+                 *LINE_OF_ACTION_COLUMNS)
+MAX_MESH_POINT_MM = 1e4  # a mesh point within 10 m of the origin: any gear set fits
+UNIT_TOLERANCE = 1e-3  # |line of action| = 1 to the rounding of exported cosines
 MIN_ROWS = 8
 DEFAULT_VARIANCE = 0.999
 # The last row repeats the first when it lies within this fraction of the smallest angle step
@@ -60,6 +80,8 @@ class LteTable:
     phase: np.ndarray  # mesh phase phi (rad), increasing, within one period, duplicate dropped
     lte: np.ndarray  # m
     stiffness: np.ndarray | None  # N/m
+    mesh_point: np.ndarray | None = None  # (N, 3) m, if the table gives it
+    line_of_action: np.ndarray | None = None  # (N, 3) unit, if the table gives it
 
 
 @dataclass(frozen=True)
@@ -81,9 +103,10 @@ def _error(source: str, field: str, value: object, allowed: str) -> HypoidInputE
     return HypoidInputError(field, value, allowed, source)
 
 
-def read_lte_table(path: str | Path, teeth_pinion: int,
-                   period_deg: float | None = None) -> LteTable:
-    """Read and check an LTE table; each error names the row (file line), column and value."""
+def _parse(path: str | Path, known: tuple[str, ...]):
+    """The header and the numeric rows of a CSV table: (source, column names, angle column,
+    [(file line, row)], values (rows, columns)); each error names the file, line, column and
+    value."""
     path = Path(path)
     src = str(path)
     if not path.is_file():
@@ -93,13 +116,16 @@ def read_lte_table(path: str | Path, teeth_pinion: int,
              if row and not row[0].lstrip().startswith("#")
              and any(c.strip() for c in row)]
     if not lines:
-        raise _error(src, "header", "<empty>", "a header row: " + ", ".join(KNOWN_COLUMNS))
+        raise _error(src, "header", "<empty>", "a header row: " + ", ".join(known))
     header_line, header = lines[0]
     names = [c.strip().lower() for c in header]
-    unknown = [n for n in names if n not in KNOWN_COLUMNS]
+    unknown = [n for n in names if n not in known]
     if unknown:
+        hint = (" (a table at several torques, with torque_nm, is read as LTCA tables: "
+                "hypoid-mbs map --mesh tables --table FILE)" if unknown[0] == TORQUE_COLUMN
+                else "")
         raise _error(src, f"line {header_line} header", unknown[0],
-                     "column names with units: one of " + ", ".join(KNOWN_COLUMNS))
+                     "column names with units: one of " + ", ".join(known) + hint)
     angle = [n for n in names if n in ANGLE_COLUMNS]
     if len(angle) != 1:
         raise _error(src, f"line {header_line} header", header,
@@ -108,9 +134,11 @@ def read_lte_table(path: str | Path, teeth_pinion: int,
         raise _error(src, f"line {header_line} header", header, "a column lte_um")
     if len(set(names)) != len(names):
         raise _error(src, f"line {header_line} header", header, "each column once")
+    for group in (MESH_POINT_COLUMNS, LINE_OF_ACTION_COLUMNS):
+        if any(c in names for c in group) and not all(c in names for c in group):
+            raise _error(src, f"line {header_line} header", header,
+                         "all three of " + ", ".join(group) + " or none")
     rows = lines[1:]
-    if len(rows) < MIN_ROWS:
-        raise _error(src, "rows", len(rows), f"at least {MIN_ROWS} data rows")
     data = np.empty((len(rows), len(names)))
     for r, (line, row) in enumerate(rows):
         if len(row) != len(names):
@@ -125,6 +153,45 @@ def read_lte_table(path: str | Path, teeth_pinion: int,
                 raise _error(src, f"line {line}, column {names[c]}", text,
                              "a finite number (no NaN or inf)")
             data[r, c] = v
+    return src, names, angle[0], rows, data
+
+
+def read_lte_table(path: str | Path, teeth_pinion: int,
+                   period_deg: float | None = None) -> LteTable:
+    """Read and check an LTE table; each error names the row (file line), column and value."""
+    src, names, angle, rows, data = _parse(path, KNOWN_COLUMNS)
+    return _cycle(src, names, angle, rows, data, teeth_pinion, period_deg)
+
+
+def read_torque_tables(path: str | Path, teeth_pinion: int,
+                       period_deg: float | None = None) -> dict[float, LteTable]:
+    """Read one CSV holding tables at several torques (a ``torque_nm`` column, module
+    docstring): {torque N m: its table}, each checked as :func:`read_lte_table` checks one."""
+    src, names, angle, rows, data = _parse(path, (*KNOWN_COLUMNS, TORQUE_COLUMN))
+    if TORQUE_COLUMN not in names:
+        raise _error(src, "header", names, "a column torque_nm (tables at several torques)")
+    t_spec = _spec(Load, "load_torque")
+    torque = data[:, names.index(TORQUE_COLUMN)]
+    bad = (np.abs(torque) < t_spec.lo) | (np.abs(torque) > t_spec.hi)
+    if np.any(bad):
+        k = int(np.flatnonzero(bad)[0])
+        raise _error(src, f"line {rows[k][0]}, column {TORQUE_COLUMN}", float(torque[k]),
+                     f"a load torque with {t_spec.lo:g} <= |T_L| <= {t_spec.hi:g} N m (> 0: "
+                     "drive flank, < 0: coast flank; 0 is float, no flank loaded)")
+    out = {}
+    for t in dict.fromkeys(torque.tolist()):  # in order of first appearance
+        mine = np.flatnonzero(torque == t)
+        out[float(t)] = _cycle(f"{src} (torque_nm = {t:g})", names, angle,
+                               [rows[i] for i in mine], data[mine], teeth_pinion, period_deg)
+    return out
+
+
+def _cycle(src: str, names: list[str], angle_name: str, rows: list, data: np.ndarray,
+           teeth_pinion: int, period_deg: float | None) -> LteTable:
+    """One mesh cycle's rows checked (angles, period, value ranges), in SI."""
+    angle = [angle_name]
+    if len(rows) < MIN_ROWS:
+        raise _error(src, "rows", len(rows), f"at least {MIN_ROWS} data rows")
     col = {n: data[:, i] for i, n in enumerate(names)}
     ang = col[angle[0]]
     steps = np.diff(ang)
@@ -164,8 +231,30 @@ def read_lte_table(path: str | Path, teeth_pinion: int,
         raise _error(src, f"column {LTE_COLUMN}", f"{float(lte[0]):g} on every row",
                      "an LTE that varies over the mesh cycle (a constant LTE does not excite "
                      "the drive: Kv = 1 without a table)")
+    point, line = _carried_columns(src, rows, col)
     return LteTable(src, angle[0], phase, 1e-6 * col[LTE_COLUMN][keep],
-                    None if stiff is None else stiff[keep])
+                    None if stiff is None else stiff[keep],
+                    None if point is None else point[keep],
+                    None if line is None else line[keep])
+
+
+def _carried_columns(src: str, rows: list, col: dict[str, np.ndarray]
+                     ) -> tuple[np.ndarray | None, np.ndarray | None]:
+    """The mesh point (m) and the line of action (unit), (N, 3) each, if the table has them."""
+    point = line = None
+    if MESH_POINT_COLUMNS[0] in col:
+        for name in MESH_POINT_COLUMNS:
+            _check_column(src, rows, name, col[name], -MAX_MESH_POINT_MM, MAX_MESH_POINT_MM,
+                          False, f"a coordinate within +-{MAX_MESH_POINT_MM:g} mm")
+        point = 1e-3 * np.column_stack([col[n] for n in MESH_POINT_COLUMNS])
+    if LINE_OF_ACTION_COLUMNS[0] in col:
+        line = np.column_stack([col[n] for n in LINE_OF_ACTION_COLUMNS])
+        _check_column(src, rows, "line_of_action_x..z (length)", np.linalg.norm(line, axis=1),
+                      1.0 - UNIT_TOLERANCE, 1.0 + UNIT_TOLERANCE, False,
+                      f"a unit vector (length 1 +- {UNIT_TOLERANCE:g})")
+    return point, line
+
+
 
 
 def _spec(cls: type, field: str):

@@ -55,6 +55,13 @@ s = (phi - 2 pi j)/(2 pi eps_g) in [0, 1), so ceil(eps_g) pairs are in contact a
   helical pairs is of this kind), or ``parabolic`` k_j = k_pk 4 s (1 - s). k_pk is set so
   that the mean mesh stiffness with every pair loaded is the scenario's k_bar:
   k_pk = k_bar/(eps_g mean(profile)), mean = 1/2 (sine2), 2/3 (parabolic).
+**Coast flank** (``flank="coast"``, a reversed load T_L < 0, :mod:`hypoid_mbs.model.
+linear_model`): the pairs mesh on the teeth's other side, with the coast flank's effective
+pressure angle alpha_eC in the contact ratio (equal to alpha_eD at ISO 23509's f_alim = 1),
+its rotation radii |lambda_c| projecting the pitch errors, whose signs flip (a tooth ahead of
+its place moves its coast side away from the mating tooth), and the same ease-off and pair
+stiffness (the coast flank's own are seldom known apart).
+
 - Error e_j = ease-off + pitch errors. The contact path of a localized hypoid bearing runs
   diagonally across the flank, crossing the face width and the active profile over one
   engagement, so lengthwise crowning C_b and profile relief C_a (relief at the path's ends
@@ -94,7 +101,7 @@ from hypoid_mbs.mesh.pitch_errors import (
     pitch_tolerances,
     tooth_positions,
 )
-from hypoid_mbs.model.linear_model import linear_model
+from hypoid_mbs.model.linear_model import TG, TP, linear_model
 from hypoid_mbs.parameters.scenario import Scenario
 
 PROFILE_MEAN = {"sine2": 0.5, "parabolic": 2.0 / 3.0}
@@ -182,9 +189,10 @@ def virtual_contact_ratios(d_m: tuple[float, float], delta: tuple[float, float],
     return eps_a, eps_b, alpha_vet, g_va, b_v_eff
 
 
-def contact_ratio(scenario: Scenario, geometry: HypoidGeometry) -> ContactRatio:
+def contact_ratio(scenario: Scenario, geometry: HypoidGeometry,
+                  flank: str = "drive") -> ContactRatio:
     """Total contact ratio of the hypoid set (ISO 10300-1:2023 Annex A virtual cylindrical
-    gears; module docstring)."""
+    gears; module docstring) on the drive or the coast flank."""
     g, tp = scenario.gear_set, scenario.tooth_pairs
     cones = geometry.cones
     b1, b2 = cones.spiral_angle_pinion, cones.spiral_angle_gear
@@ -201,7 +209,11 @@ def contact_ratio(scenario: Scenario, geometry: HypoidGeometry) -> ContactRatio:
                                f"at most face_width_mm = {g.face_width * 1e3:g} (the contact "
                                "pattern lies on the face)")
     flanks = geometry.flank_angles
-    alpha_e = flanks.effective_drive if flanks is not None else geometry.pressure_angle
+    if flank == "coast":
+        alpha_e = (flanks.effective_coast if flanks is not None
+                   else geometry.coast_pressure_angle)
+    else:
+        alpha_e = flanks.effective_drive if flanks is not None else geometry.pressure_angle
     d_m = (2.0 * cones.pinion_mean_radius, 2.0 * cones.gear_mean_radius)
     delta = (cones.pitch_angle_pinion, cones.pitch_angle_gear)
     # zeta_mp = beta_m1 - beta_m2 (ISO 23509), zeta_m: the axial-plane offset angle eta of the
@@ -278,12 +290,14 @@ def member_pitch_deviations(scenario: Scenario, geometry: HypoidGeometry,
 
 
 def _tooth_position_errors(scenario: Scenario, geometry: HypoidGeometry,
-                           ratio: ContactRatio) -> tuple[np.ndarray, np.ndarray]:
-    """Per-tooth position errors along the line of action (m), pinion and gear."""
+                           ratio: ContactRatio, flank: str = "drive"
+                           ) -> tuple[np.ndarray, np.ndarray]:
+    """Per-tooth position errors along the flank's line of action (m), pinion and gear."""
     g, tp = scenario.gear_set, scenario.tooth_pairs
     if tp.pitch_errors == "none":
         return np.zeros(g.teeth_pinion), np.zeros(g.teeth_gear)
     out = []
+    h_c = geometry.coast_mesh_vector if flank == "coast" else None
     for m in member_pitch_deviations(scenario, geometry, ratio):
         # arc at d_T/2 -> rotation -> displacement along the line of action (lambda),
         # with the measuring convention of mesh.pitch_errors: F_p > 0 = tooth ahead in the
@@ -291,7 +305,10 @@ def _tooth_position_errors(scenario: Scenario, geometry: HypoidGeometry,
         # a gear tooth ahead opens it (e += ...). Tooth k + 1 is ahead of tooth k, so it meshes
         # one mesh cycle earlier: pair j meshes tooth (-j) mod z (mesh_order).
         sign = -1.0 if m.name == "pinion" else 1.0
-        out.append(mesh_order(sign * tooth_positions(m.single_pitch) * m.lam
+        lam = m.lam
+        if h_c is not None:  # the coast side: signs flip, the coast flank's |lambda_c|
+            sign, lam = -sign, abs(float(h_c[TP if m.name == "pinion" else TG]))
+        out.append(mesh_order(sign * tooth_positions(m.single_pitch) * lam
                               / (0.5 * m.tolerance_diameter)))
     return out[0], out[1]
 
@@ -401,6 +418,7 @@ class ToothPairMesh:
     lte_series: MeshExcitation  # on psi = phi / cycles
     stiffness_series: MeshExcitation  # variation of k about its mean, on psi
     source: str = "tooth_pairs"
+    flank: str = "drive"  # the flank the pairs mesh on (module docstring)
 
     @property
     def contact_ratio(self) -> float:
@@ -479,20 +497,22 @@ def _series(samples: np.ndarray, harmonics: int) -> tuple[float, np.ndarray]:
     return float(spec[0].real), 2.0 * spec[1:harmonics + 1]
 
 
-def tooth_pair_mesh(scenario: Scenario, model=None) -> ToothPairMesh:
-    """The scenario's mesh from its tooth pairs, load shared quasi-statically at T_L.
-    ``model``: the scenario's linear model when already built (it does not depend on the
-    tooth-pair settings: the draws of a tolerance Monte Carlo share one)."""
+def tooth_pair_mesh(scenario: Scenario, model=None, flank: str = "drive") -> ToothPairMesh:
+    """The scenario's mesh from its tooth pairs, load shared quasi-statically at T_L, on
+    ``flank`` ("coast": T_L < 0, module docstring). ``model``: the scenario's linear model when
+    already built (it does not depend on the tooth-pair settings: the draws of a tolerance
+    Monte Carlo share one); its flank is then the mesh's."""
     tp, g = scenario.tooth_pairs, scenario.gear_set
-    model = linear_model(scenario) if model is None else model
+    model = linear_model(scenario, flank) if model is None else model
+    flank = model.flank
     geo = model.geometry
-    ratios = contact_ratio(scenario, geo)
+    ratios = contact_ratio(scenario, geo, flank)
     eps = ratios.total
     k_pk = scenario.stiffness.mesh_mean / (eps * PROFILE_MEAN[tp.stiffness_profile])
     if 2 * tp.harmonics >= tp.samples_per_cycle:
         raise HypoidInputError("tooth_pairs.harmonics", tp.harmonics,
                                f"< samples_per_cycle/2 = {tp.samples_per_cycle // 2} (Nyquist)")
-    e_p, e_g = _tooth_position_errors(scenario, geo, ratios)
+    e_p, e_g = _tooth_position_errors(scenario, geo, ratios, flank)
     cycles = 1 if tp.pitch_errors == "none" else math.lcm(g.teeth_pinion, g.teeth_gear)
     n = cycles * tp.samples_per_cycle
     phase = 2.0 * math.pi * cycles * np.arange(n) / n
@@ -503,4 +523,4 @@ def tooth_pair_mesh(scenario: Scenario, model=None) -> ToothPairMesh:
     k_mean, c_k = _series(shared.stiffness, tp.harmonics * cycles)
     return ToothPairMesh(pair_set, ratios, model.static_mesh_force, cycles, phase,
                          shared.deflection, shared.stiffness, MeshExcitation(c_lte, k_mean),
-                         MeshExcitation(c_k, k_mean))
+                         MeshExcitation(c_k, k_mean), flank=flank)

@@ -7,6 +7,18 @@ point. The document's equation of motion
     M X'' + C X' + [Ks + Km(t)] X = F0 + Fe(t)
 
 is linearized about the mean mesh stiffness, K = Ks + k_bar h h^T.
+
+**Flank.** ``linear_model(scenario, flank="drive")`` is the model of every result so far: the
+mesh vector h of the drive flank's line of action n (T_L > 0). ``flank="coast"`` builds the
+same model on the coast flank (the load drives the gear backwards, T_L < 0): the mesh vector
+is h_c of the coast line of action n_c (:mod:`hypoid_mbs.geometry.hypoid`), so the mesh
+deflection delta_c = h_c^T X > 0 compresses the coast flank, the static mesh force is
+F_c = k_bar h_c^T X_bar = |T_L| / |lambda_c,g| and the equivalent mesh mass takes the coast
+flank's rotation radii |lambda_c| = r cos(alpha_nC) cos(beta). The flank is an explicit
+choice, not read from the sign of T_L: the multibody models build the drive-flank model at a
+reversed torque too (their coast flank is a second, unilateral contact beside it). The coast
+flank's mean stiffness is the scenario's k_bar unless the mesh brings its own (the flank's
+stiffness is seldom known apart; an assumption the mesh's source states).
 """
 
 from __future__ import annotations
@@ -16,6 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hypoid_mbs.errors import HypoidInputError
 from hypoid_mbs.geometry.hypoid import HypoidGeometry, hypoid_geometry
 from hypoid_mbs.model.damping import modal_damping_matrix
 from hypoid_mbs.model.elastic_modes import checked_elastic_modes
@@ -25,6 +38,7 @@ DOF_NAMES: tuple[str, ...] = (
     "theta_m", "theta_p", "x_p", "y_p", "z_p", "theta_g", "x_g", "y_g", "z_g", "theta_L",
 )
 TM, TP, XP, YP, ZP, TG, XG, YG, ZG, TL = range(10)
+FLANKS = ("drive", "coast")
 PINION_TRANSLATIONS = (XP, YP, ZP)
 GEAR_TRANSLATIONS = (XG, YG, ZG)
 
@@ -53,10 +67,11 @@ class LinearModel:
     # Elastic modes on the complement of phi_0 (model.elastic_modes), checked at assembly.
     elastic_omega2: np.ndarray | None = None  # (9,) ascending
     elastic_shapes: np.ndarray | None = None  # (10, 9) mass-normalized
+    flank: str = "drive"  # the flank the mesh vector belongs to (module docstring)
 
     @property
     def static_mesh_force(self) -> float:
-        """F_n_bar = k_bar h^T X_bar (equals T_L / lambda_g)."""
+        """F_n_bar = k_bar h^T X_bar (equals |T_L| / |lambda_g| of the model's flank)."""
         return float(self.mesh_stiffness * (self.mesh_vector @ self.static_state))
 
     @property
@@ -121,10 +136,14 @@ def stiffness_parts(s: Scenario, h: np.ndarray, k_bar: float) -> dict[str, np.nd
     return parts
 
 
-def equivalent_mesh_mass(geometry: HypoidGeometry, s: Scenario) -> float:
-    """m_e = 1/(lambda_p^2/I_p + lambda_g^2/I_g): torsional mass seen along the line of action."""
-    return 1.0 / (geometry.lambda_p**2 / s.mass.pinion_inertia
-                  + geometry.lambda_g**2 / s.mass.gear_inertia)
+def equivalent_mesh_mass(geometry: HypoidGeometry, s: Scenario,
+                         h: np.ndarray | None = None) -> float:
+    """m_e = 1/(lambda_p^2/I_p + lambda_g^2/I_g): torsional mass seen along the line of action
+    (the rotation radii h[TP], -h[TG] of the mesh vector ``h``; default the drive flank's)."""
+    if h is None:
+        return 1.0 / (geometry.lambda_p**2 / s.mass.pinion_inertia
+                      + geometry.lambda_g**2 / s.mass.gear_inertia)
+    return 1.0 / (h[TP]**2 / s.mass.pinion_inertia + h[TG]**2 / s.mass.gear_inertia)
 
 
 def rigid_body_mode(geometry: HypoidGeometry, M: np.ndarray) -> np.ndarray:
@@ -150,15 +169,28 @@ def solve_on_elastic_subspace(K: np.ndarray, M: np.ndarray, phi0: np.ndarray,
     return np.linalg.solve(A, np.append(F, 0.0))[:-1]
 
 
-def linear_model(scenario: Scenario) -> LinearModel:
+def check_flank(flank: str, load_torque: float) -> str:
+    """``flank`` one of FLANKS; the coast flank carries a reversed load only (T_L < 0)."""
+    if flank not in FLANKS:
+        raise HypoidInputError("flank", flank, "one of " + ", ".join(FLANKS))
+    if flank == "coast" and not load_torque < 0.0:
+        raise HypoidInputError("load.load_torque_nm", load_torque,
+                               "a load torque < 0 on the coast flank (the load drives the gear "
+                               "backwards)")
+    return flank
+
+
+def linear_model(scenario: Scenario, flank: str = "drive") -> LinearModel:
     """Assemble the model linearized about the mean mesh stiffness (K = Ks + k_bar h h^T) and
-    its static state under T_L."""
+    its static state under T_L, on the drive flank or the coast flank (module docstring)."""
+    check_flank(flank, scenario.load.load_torque)
     geo = hypoid_geometry(scenario)
-    h = geo.mesh_vector
+    coast = flank == "coast"
+    h = geo.coast_mesh_vector if coast else geo.mesh_vector
     M = mass_matrix(scenario)
     Ks, Cs = structural_matrices(scenario)
     k_bar = scenario.stiffness.mesh_mean
-    m_e = equivalent_mesh_mass(geo, scenario)
+    m_e = equivalent_mesh_mass(geo, scenario, h if coast else None)
     c_mesh = 2 * scenario.damping.mesh_ratio * math.sqrt(k_bar * m_e)
     K = Ks + k_bar * np.outer(h, h)
     C = Cs + c_mesh * np.outer(h, h)
@@ -172,9 +204,11 @@ def linear_model(scenario: Scenario) -> LinearModel:
         Cs, c_mesh = np.zeros_like(Cs), 0.0
         C = modal_damping_matrix(M, w2, phi_e, scenario.damping.modal_ratios)
     t_load = scenario.load.load_torque
+    # The chain's kinematic ratio (phi_0): F0 must not work on the rigid-body mode. Both
+    # flanks are conjugate at P (lambda_c,p / lambda_c,g = lambda_p / lambda_g = z1/z2).
     t_in = t_load * geo.lambda_p / geo.lambda_g
     F0 = np.zeros(10)
     F0[TM], F0[TL] = t_in, -t_load  # drive torque on the input, load torque against the output
     X_bar = solve_on_elastic_subspace(K, M, phi0, F0)
     return LinearModel(scenario, geo, M, Ks, K, Cs, C, h, k_bar, c_mesh, m_e, phi0, F0, X_bar,
-                       t_in, DOF_NAMES, w2, phi_e)
+                       t_in, DOF_NAMES, w2, phi_e, flank)

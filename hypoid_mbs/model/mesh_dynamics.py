@@ -88,7 +88,8 @@ def mesh_dynamics(scenario: Scenario, excitation=None) -> MeshDynamics:
     ``excitation``: any object with ``.coefficients`` (complex c_h, m), ``.harmonics`` and
     ``.mean_stiffness``; default :func:`mesh_excitation` of the scenario. If its mean
     stiffness differs from the scenario's, the model is built with the excitation's (one mesh
-    for all: e.g. a tooth-pair LTE comes with its own mean stiffness).
+    for all: e.g. a tooth-pair LTE comes with its own mean stiffness). The model is built on
+    the excitation's ``flank`` ("drive" unless it says "coast": the mesh of a reversed load).
     """
     if excitation is None:
         excitation = mesh_excitation(scenario)
@@ -97,7 +98,7 @@ def mesh_dynamics(scenario: Scenario, excitation=None) -> MeshDynamics:
     st = scenario.stiffness
     if abs(k_bar - st.mesh_mean) > STIFFNESS_MATCH * st.mesh_mean:
         scenario = scenario.replace(stiffness=dataclasses.replace(st, mesh_mean=k_bar))
-    model = linear_model(scenario)
+    model = linear_model(scenario, getattr(excitation, "flank", "drive"))
     modes = complex_modes(model.M, model.K, model.C, elastic_modes(model))
     dofs = PINION_TRANSLATIONS + GEAR_TRANSLATIONS
     outputs = np.vstack([model.mesh_vector, np.eye(10)[list(dofs)]])
