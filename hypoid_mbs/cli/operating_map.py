@@ -1,7 +1,10 @@
 """``hypoid-mbs map [SCENARIO] --torques ...``: the operating-point map (Kv, DTE per mesh
-order, bearing factors over speed x load torque), its table and a contour PNG under logs/."""
+order, bearing factors over speed x load torque; torques < 0 on the coast flank), its table,
+a contour PNG and the Campbell diagram per torque (``...-campbell.png``) under logs/."""
 
 from __future__ import annotations
+
+from pathlib import Path
 
 import click
 
@@ -11,7 +14,10 @@ from hypoid_mbs.mesh.load_dependence import MESH_SOURCES, torque_tables
 from hypoid_mbs.model.linear_model import linear_model
 from hypoid_mbs.model.modal import modal_analysis
 from hypoid_mbs.outputs.figures.footnote import scenario_footnote
-from hypoid_mbs.outputs.figures.operating_map import save_operating_map_plot
+from hypoid_mbs.outputs.figures.operating_map import (
+    save_map_campbell_plot,
+    save_operating_map_plot,
+)
 from hypoid_mbs.outputs.naming import figure_name
 from hypoid_mbs.outputs.paths import logs_directory
 from hypoid_mbs.outputs.recording.operating_map import write_operating_map
@@ -39,11 +45,18 @@ def _numbers(text: str, option: str) -> list[float]:
                                + DEFAULT_TORQUES) from None
 
 
-def _tables(entries: tuple[str, ...]) -> dict[float, str]:
+def _tables(entries: tuple[str, ...]) -> dict[float, str] | str:
+    """{torque: path} of TORQUE_NM=PATH entries, or the one PATH of a table with a torque_nm
+    column."""
     out = {}
     for entry in entries:
         torque, sep, path = entry.partition("=")
-        if not sep or not path:
+        if not sep:
+            if len(entries) > 1:
+                raise HypoidInputError("--table", entry, "one CSV with a torque_nm column, or "
+                                       "TORQUE_NM=PATH.csv entries (not both)")
+            return entry
+        if not path:
             raise HypoidInputError("--table", entry, "TORQUE_NM=PATH.csv, e.g. 500=lte_500.csv")
         out[_numbers(torque, "--table")[0]] = path
     return out
@@ -53,14 +66,16 @@ def _tables(entries: tuple[str, ...]) -> dict[float, str]:
 @recording_options
 @click.argument("scenario", default="seed", required=False)
 @click.option("--torques", default=DEFAULT_TORQUES, show_default=True,
-              help="Load torques on the output (N m, comma-separated, increasing).")
+              help="Load torques on the output (N m, comma-separated, increasing; < 0: the "
+                   "coast flank, e.g. -300,-100,100,300).")
 @speed_options()
 @click.option("--mesh", type=click.Choice(MESH_SOURCES), default="tooth_pairs",
               show_default=True,
               help="Mesh at each torque: tooth pairs re-shared, the scenario's LTE, or "
                    "LTCA tables (--table).")
-@click.option("--table", "tables", multiple=True, metavar="TORQUE_NM=PATH",
-              help="An LTCA table (CSV as for lte_table_csv) at one torque; repeat per torque.")
+@click.option("--table", "tables", multiple=True, metavar="TORQUE_NM=PATH | PATH",
+              help="An LTCA table (CSV as for lte_table_csv) at one torque, repeated per torque; "
+                   "or one CSV with a torque_nm column holding them all (< 0: coast flank).")
 @click.option("--extrapolate", is_flag=True,
               help="Allow torques outside the tabulated range (--mesh tables).")
 @click.option("--plot", "plot_file", type=click.Path(dir_okay=False), default=None,
@@ -79,7 +94,8 @@ def operating_map_command(scenario: str, torques: str, from_rpm: float, to_rpm: 
     m = operating_map(s, _numbers(torques, "--torques"), speeds, mesh=mesh, tables=loaded)
     click.echo("\n".join(operating_map_lines(m)))
     options = {"torques": list(m.torques_nm), "from": from_rpm, "to": to_rpm,
-               "points": points, "mesh": mesh, "tables": sorted(given.items()),
+               "points": points, "mesh": mesh,
+               "tables": given if isinstance(given, str) else sorted(given.items()),
                "extrapolate": extrapolate}
     path = plot_file or logs_directory() / figure_name(s, "map", options)
     png = save_operating_map_plot(m, path, f"Operating map (analytic), {s.name}: "
@@ -88,6 +104,13 @@ def operating_map_command(scenario: str, torques: str, from_rpm: float, to_rpm: 
                                                     lte=f"mesh at each torque: "
                                                         f"{MESH_NAMES[mesh]}"))
     click.echo(f"  wrote {png}")
+    campbell = save_map_campbell_plot(
+        m, s.gear_set.teeth_pinion, Path(path).with_name(Path(path).stem + "-campbell.png"),
+        f"Modes per load torque (analytic), {s.name}: {MESH_NAMES[mesh]}",
+        scenario_footnote(s, "undamped elastic modes of the linear model rebuilt at each load "
+                             "torque (k_bar and, on the coast flank, its line of action)",
+                          lte=f"mesh at each torque: {MESH_NAMES[mesh]}"))
+    click.echo(f"  wrote {campbell}")
     model = linear_model(s)
     recorded = write_operating_map(s, m, model=model, modal=modal_analysis(model),
                                    target=recording, notes=run_notes(recording))

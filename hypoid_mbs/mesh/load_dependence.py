@@ -25,8 +25,10 @@ the coast side, LTCA tables at negative torques are the coast flank's. T_L = 0 (
 flank loaded, Kv = max Fn / F_n_bar undefined) is refused; so is |T_L| below the scenario's own
 lower bound for load_torque_nm. Tables are interpolated within one flank only: the two flanks
 are different surfaces, and nothing links the mesh at -100 N m to the mesh at +100 N m. The
-scenario's own LTE (``scenario``) is torque-independent and the same on both flanks: the map
-then changes only F_n_bar (and, on coast, the line of action).
+scenario's own LTE (``scenario``) is torque-independent: the map then changes only F_n_bar
+(and, on coast, the line of action). It is read as a kinematic transmission error e (the gear
+turned ahead by e / lambda_g), which the coast flank sees as -rho e, rho = |lambda_c,g| /
+lambda_g, as the multibody models' coast contact does (:func:`coast_error_ratio`).
 """
 
 from __future__ import annotations
@@ -40,6 +42,7 @@ import numpy as np
 from scipy.interpolate import PchipInterpolator
 
 from hypoid_mbs.errors import HypoidInputError
+from hypoid_mbs.geometry.hypoid import HypoidGeometry, hypoid_geometry
 from hypoid_mbs.mesh.excitation import MeshExcitation, mesh_excitation
 from hypoid_mbs.mesh.lte_table import (
     LteTable,
@@ -48,6 +51,7 @@ from hypoid_mbs.mesh.lte_table import (
     read_torque_tables,
 )
 from hypoid_mbs.mesh.tooth_pairs import tooth_pair_mesh
+from hypoid_mbs.model.linear_model import TG
 from hypoid_mbs.parameters.scenario import Scenario
 
 MESH_SOURCES = ("tooth_pairs", "scenario", "tables")
@@ -60,6 +64,12 @@ TORQUE_RANGE = (f"{MIN_TORQUE_NM:g} <= |T_L| <= {MAX_TORQUE_NM:g} N m: > 0 on th
 def flank_of(torque_nm: float) -> str:
     """The flank a load torque loads: "drive" for T_L > 0, "coast" for T_L < 0."""
     return "coast" if torque_nm < 0.0 else "drive"
+
+
+def coast_error_ratio(geometry: HypoidGeometry) -> float:
+    """rho = -lambda_c,g / lambda_g > 0: a kinematic transmission error e (the gear turned
+    ahead by e / lambda_g) closes the coast flank by rho e, so the coast flank sees -rho e."""
+    return float(geometry.coast_mesh_vector[TG] / geometry.lambda_g)
 
 
 def check_torques(torques_nm) -> np.ndarray:
@@ -218,6 +228,8 @@ def mesh_at_torque(scenario: Scenario, torque_nm: float, source: str = "tooth_pa
             raise HypoidInputError("tables", None, "LTCA tables at several torques "
                                    "(torque_tables) for mesh = 'tables'")
         return s, tables.excitation(torque_nm)
-    if flank == "coast":  # the scenario's own LTE, carried by the coast flank
-        return s, dataclasses.replace(mesh_excitation(s), flank="coast")
+    if flank == "coast":  # the scenario's own LTE as the coast flank sees it
+        own = mesh_excitation(s)
+        rho = coast_error_ratio(hypoid_geometry(s))
+        return s, dataclasses.replace(own, coefficients=-rho * own.coefficients, flank="coast")
     return s, None  # the solvers' default: the scenario's own (torque-independent) LTE

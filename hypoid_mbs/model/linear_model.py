@@ -13,12 +13,12 @@ mesh vector h of the drive flank's line of action n (T_L > 0). ``flank="coast"``
 same model on the coast flank (the load drives the gear backwards, T_L < 0): the mesh vector
 is h_c of the coast line of action n_c (:mod:`hypoid_mbs.geometry.hypoid`), so the mesh
 deflection delta_c = h_c^T X > 0 compresses the coast flank, the static mesh force is
-F_c = k_bar h_c^T X_bar = |T_L| / |lambda_c,g| and the equivalent mesh mass takes the coast
-flank's rotation radii |lambda_c| = r cos(alpha_nC) cos(beta). The flank is an explicit
+F_c = k_bar h_c^T X_bar = |T_L| / |lambda_c,g|, |lambda_c| = r cos(alpha_nC) cos(beta). The
+mesh's stiffness k_bar and damper c = 2 zeta sqrt(k_bar m_e) (m_e of the drive flank's radii)
+are the drive flank's, as in the multibody models' coast contact: contact properties the coast
+flank is assumed to share (its own are seldom known apart). The flank is an explicit
 choice, not read from the sign of T_L: the multibody models build the drive-flank model at a
-reversed torque too (their coast flank is a second, unilateral contact beside it). The coast
-flank's mean stiffness is the scenario's k_bar unless the mesh brings its own (the flank's
-stiffness is seldom known apart; an assumption the mesh's source states).
+reversed torque too (their coast flank is a second, unilateral contact beside it).
 """
 
 from __future__ import annotations
@@ -136,14 +136,10 @@ def stiffness_parts(s: Scenario, h: np.ndarray, k_bar: float) -> dict[str, np.nd
     return parts
 
 
-def equivalent_mesh_mass(geometry: HypoidGeometry, s: Scenario,
-                         h: np.ndarray | None = None) -> float:
-    """m_e = 1/(lambda_p^2/I_p + lambda_g^2/I_g): torsional mass seen along the line of action
-    (the rotation radii h[TP], -h[TG] of the mesh vector ``h``; default the drive flank's)."""
-    if h is None:
-        return 1.0 / (geometry.lambda_p**2 / s.mass.pinion_inertia
-                      + geometry.lambda_g**2 / s.mass.gear_inertia)
-    return 1.0 / (h[TP]**2 / s.mass.pinion_inertia + h[TG]**2 / s.mass.gear_inertia)
+def equivalent_mesh_mass(geometry: HypoidGeometry, s: Scenario) -> float:
+    """m_e = 1/(lambda_p^2/I_p + lambda_g^2/I_g): torsional mass seen along the line of action."""
+    return 1.0 / (geometry.lambda_p**2 / s.mass.pinion_inertia
+                  + geometry.lambda_g**2 / s.mass.gear_inertia)
 
 
 def rigid_body_mode(geometry: HypoidGeometry, M: np.ndarray) -> np.ndarray:
@@ -190,7 +186,7 @@ def linear_model(scenario: Scenario, flank: str = "drive") -> LinearModel:
     M = mass_matrix(scenario)
     Ks, Cs = structural_matrices(scenario)
     k_bar = scenario.stiffness.mesh_mean
-    m_e = equivalent_mesh_mass(geo, scenario, h if coast else None)
+    m_e = equivalent_mesh_mass(geo, scenario)
     c_mesh = 2 * scenario.damping.mesh_ratio * math.sqrt(k_bar * m_e)
     K = Ks + k_bar * np.outer(h, h)
     C = Cs + c_mesh * np.outer(h, h)

@@ -18,14 +18,14 @@ def operating_map_lines(m: OperatingMap) -> list[str]:
     members = list(m.bearing_kv)
     lines = [f"Operating map: {m.torques_nm.size} torques x {m.speeds_rpm.size} speeds "
              f"{m.speeds_rpm[0]:g}-{m.speeds_rpm[-1]:g} rpm; mesh: {MESH_NAMES[m.mesh_source]}",
-             "  T_L N m   Fn_bar kN  k_bar N/m  pairs  LTE pp um   max Kv   at rpm"
+             "  T_L N m  flank  Fn_bar kN  k_bar N/m  pairs  LTE pp um   max Kv   at rpm"
              + dte_heads + "".join(f"  {b[:6]:>6} Kb" for b in members)]
     for i, t in enumerate(m.torques_nm):
         pairs = "    -" if np.isnan(m.loaded_pairs[i]) else f"{m.loaded_pairs[i]:5.2f}"
         dte = "".join(f"  {1e6 * np.max(m.dte_amplitudes[i, :, j]):6.3f}um"
                       for j in range(m.orders.size))
         bear = "".join(f"  {np.max(m.bearing_kv[b][i]):9.4f}" for b in members)
-        lines.append(f"  {t:7.1f}  {1e-3 * m.static_mesh_force[i]:9.3f}  "
+        lines.append(f"  {t:7.1f}  {m.flanks[i]:>5}  {1e-3 * m.static_mesh_force[i]:9.3f}  "
                      f"{m.mean_mesh_stiffness[i]:9.3e}  {pairs}  "
                      f"{1e6 * m.lte_peak_to_peak[i]:9.3f}  {m.max_kv[i]:7.4f}  "
                      f"{m.speed_of_max_kv[i]:7.0f}{dte}{bear}")
@@ -37,4 +37,7 @@ def operating_map_lines(m: OperatingMap) -> list[str]:
                      f"-{m.torques_nm[lost.any(axis=1)].max():g} N m")
     lines.append("  DTE and bearing factors are maxima over the speed grid; max Kv is "
                  "refined around each predicted resonance.")
+    if "coast" in m.flanks:
+        lines.append("  T_L < 0: the coast flank carries the load (its own line of action and "
+                     "pressure angle; Fn_bar = |T_L| / |lambda_g| of the coast flank).")
     return lines
