@@ -119,8 +119,8 @@ def torque_colours(m: OperatingMap) -> list:
 def map_campbell_figure(m: OperatingMap, teeth_pinion: int, title: str = "",
                         note: str = "") -> Figure:
     """Left: the Campbell diagram, each torque's natural frequencies (one colour per torque)
-    against the mesh-order lines f = h z_p n / 60, the crossings marked; right: the natural
-    frequencies against the load torque, so the modes that move with load read off."""
+    against the mesh-order lines f = h z_p n / 60, the crossings marked; right: each natural
+    frequency's change with the load torque, so the modes that move with load read off."""
     fig, (ax, side) = plt.subplots(1, 2, figsize=(15, 6.6), dpi=100,
                                    gridspec_kw={"width_ratios": [2.3, 1]})
     n_hi = float(m.speeds_rpm[-1])
@@ -148,20 +148,23 @@ def map_campbell_figure(m: OperatingMap, teeth_pinion: int, title: str = "",
     ax.set_title("Campbell diagram per load torque (dots: resonances h f_mesh = f_j)",
                  fontsize=9)
     ax.legend(fontsize=7, loc="upper left", ncol=2, framealpha=0.85)
+    # Right: each mode's shift against the last (largest) torque, in %: the modes that move
+    # with the load (mesh stiffness, line of action) stand out from those that do not.
     blocks = flank_blocks(m)
+    shift = 100.0 * (f / f[-1] - 1.0)
     for k, block in enumerate(blocks):
         for j in range(f.shape[1]):
-            side.plot(m.torques_nm[block], f[block, j], "-o", ms=3, color=f"C{j % 10}",
-                      label=f"mode {j + 1}" if k == 0 else None)
+            side.plot(m.torques_nm[block], shift[block, j], "-o", ms=3, color=f"C{j % 10}",
+                      label=f"mode {j + 1}: {f[-1, j]:.0f} Hz" if k == 0 else None)
     if len(blocks) == 2:
         side.axvline(0.0, color="0.4", lw=0.8, ls=":")
         side.text(0.0, 0.02, "float ", transform=side.get_xaxis_transform(), ha="right",
                   fontsize=7, color="0.3")
-    side.set_ylim(0.0, f_top)
+    side.axhline(0.0, color="0.6", lw=0.6)
     side.set_xlabel("load torque T_L (N m; < 0 coast flank)")
-    side.set_ylabel("natural frequency (Hz)")
-    side.set_title("elastic modes against load torque", fontsize=9)
-    side.legend(fontsize=7, loc="upper right", ncol=2, framealpha=0.85)
+    side.set_ylabel(f"natural frequency change against T_L = {m.torques_nm[-1]:g} N m (%)")
+    side.set_title("where the modes move with the load", fontsize=9)
+    side.legend(fontsize=7, loc="best", ncol=2, framealpha=0.85)
     if title:
         fig.suptitle(title, fontsize=11)
     return place_footnote(fig, note, base=0.1)
