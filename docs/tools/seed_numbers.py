@@ -66,6 +66,13 @@ def _cones():
 
 
 @cache
+def _geometry():
+    import hypoid_mbs as hm
+
+    return hm.hypoid_geometry(_seed())
+
+
+@cache
 def _ratios():
     import hypoid_mbs as hm
 
@@ -78,6 +85,28 @@ def _dte_peak(order: int) -> tuple[float, float]:
 
     lo, hi, n = KV_GRID_RPM
     return hm.transmission_error(_seed(), np.linspace(lo, hi, n)).peak(order)
+
+
+# The README's map: ``hypoid-mbs map seed --torques -2000,100,2000`` (tooth-pair mesh, the
+# command's default speed grid).
+MAP_TORQUES_NM = (-2000.0, 100.0, 2000.0)
+
+
+@cache
+def _map():
+    from hypoid_mbs.solvers.analytic.operating_map import operating_map
+
+    return operating_map(_seed(), MAP_TORQUES_NM)
+
+
+def _map_row(torque: float) -> int:
+    return MAP_TORQUES_NM.index(torque)
+
+
+def _map_mode_shift(j: int) -> float:
+    """Elastic mode j's frequency on coast against drive at |T_L| = 2000 N m (%)."""
+    f = _map().natural_frequencies_hz
+    return 100.0 * (f[_map_row(-2000.0), j - 1] / f[_map_row(2000.0), j - 1] - 1.0)
 
 
 def _mesh_mode_index() -> int:
@@ -173,6 +202,25 @@ QUANTITIES: dict[str, tuple[str, Callable[[], float]]] = {
                          lambda j=j: _zetas()[j]) for j in range(1, 10)},
     "mesh_mode_zeta": ("modal damping ratio of the mesh mode",
                        lambda: _zetas()[_mesh_mode_index()]),
+    "coast_pressure_angle_deg": ("the coast flank's generated pressure angle alpha_nC (deg)",
+                                 lambda: math.degrees(_geometry().coast_pressure_angle)),
+    "drive_pressure_angle_deg": ("the drive flank's generated pressure angle alpha_nD (deg)",
+                                 lambda: math.degrees(_geometry().pressure_angle)),
+    **{f"map_kv_{name}": (f"max Kv of the map at T_L = {t:g} N m (tooth-pair mesh)",
+                          lambda t=t: _map().max_kv[_map_row(t)])
+       for name, t in (("drive_2000", 2000.0), ("coast_2000", -2000.0), ("drive_100", 100.0))},
+    **{f"map_rpm_{name}": (f"pinion speed of max Kv of the map at T_L = {t:g} N m (rpm)",
+                           lambda t=t: _map().speed_of_max_kv[_map_row(t)])
+       for name, t in (("drive_2000", 2000.0), ("coast_2000", -2000.0))},
+    "map_pairs_100": ("mean loaded tooth pairs at T_L = 100 N m",
+                      lambda: _map().loaded_pairs[_map_row(100.0)]),
+    "map_kbar_100_pct": ("mean mesh stiffness at 100 N m against 2000 N m (% change)",
+                         lambda: 100.0 * (_map().mean_mesh_stiffness[_map_row(100.0)]
+                                          / _map().mean_mesh_stiffness[_map_row(2000.0)] - 1)),
+    "map_mode2_coast_pct": ("mode 2 on coast against drive at 2000 N m (% change)",
+                            lambda: _map_mode_shift(2)),
+    "map_mode9_coast_pct": ("mode 9 (the mesh mode) on coast against drive at 2000 N m (%)",
+                            lambda: _map_mode_shift(9)),
     "own_stiffness_variation": ("first-harmonic stiffness variation alpha of the tooth pairs",
                                 _own_variation),
 }
