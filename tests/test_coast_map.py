@@ -237,3 +237,20 @@ def test_both_flanks_in_one_map_command(tmp_path):
 def test_check_torques_takes_both_flanks():
     np.testing.assert_array_equal(check_torques([-300, -100, 100, 300]),
                                   [-300.0, -100.0, 100.0, 300.0])
+
+
+def test_coast_pairs_close_their_ease_off_with_load(seed):
+    # The Done-when trend on the coast flank too: more loaded pairs as |T| grows (the ease-off
+    # closes), and the LTE's shape changes (the second order's share of the first).
+    torques = np.array([-3000.0, -1000.0, -300.0, -100.0, -30.0])
+    m = operating_map(seed, torques, SPEEDS[:3])
+    pairs = m.loaded_pairs
+    assert np.all(np.diff(pairs) <= 0.0), pairs  # |T| falls along the array
+    eps = contact_ratio(seed, hm.hypoid_geometry(seed), "coast").total
+    assert pairs[-1] < eps - 0.2
+    # full load: every engaged pair carries load (one sample per 1/256 cycle per boundary)
+    assert pairs[0] == pytest.approx(eps, abs=2.0 / seed.tooth_pairs.samples_per_cycle)
+    _, light = mesh_at_torque(seed, torques[-1])
+    _, full = mesh_at_torque(seed, torques[0])
+    ratio = [abs(x.coefficients[1]) / abs(x.coefficients[0]) for x in (light, full)]
+    assert abs(ratio[0] - ratio[1]) > 0.05, ratio

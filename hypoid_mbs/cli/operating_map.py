@@ -27,7 +27,11 @@ from hypoid_mbs.outputs.recording.target import (
     recording_options,
     run_notes,
 )
-from hypoid_mbs.outputs.reports.operating_map import MESH_NAMES, operating_map_lines
+from hypoid_mbs.outputs.reports.operating_map import (
+    MESH_NAMES,
+    map_mode_lines,
+    operating_map_lines,
+)
 from hypoid_mbs.parameters.scenario import load_scenario
 from hypoid_mbs.solvers.analytic.operating_map import operating_map
 
@@ -92,7 +96,7 @@ def operating_map_command(scenario: str, torques: str, from_rpm: float, to_rpm: 
     loaded = (torque_tables(given, s.gear_set.teeth_pinion, s.stiffness.mesh_mean,
                             extrapolate=extrapolate) if mesh == "tables" else None)
     m = operating_map(s, _numbers(torques, "--torques"), speeds, mesh=mesh, tables=loaded)
-    click.echo("\n".join(operating_map_lines(m)))
+    click.echo("\n".join([*operating_map_lines(m), *map_mode_lines(m)]))
     options = {"torques": list(m.torques_nm), "from": from_rpm, "to": to_rpm,
                "points": points, "mesh": mesh,
                "tables": given if isinstance(given, str) else sorted(given.items()),

@@ -107,7 +107,8 @@ def save_operating_map_plot(m: OperatingMap, path: str | Path, title: str = "",
 
 
 def torque_colours(m: OperatingMap) -> list:
-    """Per torque: blues for the coast flank, reds for the drive flank, darker with |T_L|."""
+    """Per torque (RGBA, 0..1): blues for the coast flank, reds for the drive flank, darker
+    with |T_L|, so flank and load read off the colour (figures and recordings alike)."""
     out = []
     for t, flank in zip(m.torques_nm, m.flanks, strict=True):
         same = np.abs(m.torques_nm[np.array(m.flanks) == flank])

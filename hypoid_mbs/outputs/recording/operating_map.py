@@ -4,34 +4,23 @@ the map's table, so the loads can be compared curve by curve in the viewer."""
 
 from __future__ import annotations
 
-import colorsys
-
 import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
 from hypoid_mbs.model.linear_model import LinearModel
 from hypoid_mbs.model.modal import ModalAnalysis
+from hypoid_mbs.outputs.figures.operating_map import torque_colours
 from hypoid_mbs.outputs.recording.blueprint import TIMELINES, _documents, _plot, _text
 from hypoid_mbs.outputs.recording.documents import record_documents, record_summary
 from hypoid_mbs.outputs.recording.stream import Recording, index_columns
 from hypoid_mbs.outputs.recording.summary import RunSummary, intervals
 from hypoid_mbs.outputs.recording.target import RecordingTarget, speed_detail
-from hypoid_mbs.outputs.reports.operating_map import operating_map_lines
+from hypoid_mbs.outputs.reports.operating_map import map_mode_lines, operating_map_lines
 from hypoid_mbs.parameters.scenario import Scenario
 from hypoid_mbs.results.operating_map import OperatingMap
 
 TABLE_ENTITY = "docs/map"
-
-
-def torque_colors(count: int) -> list[tuple[int, int, int]]:
-    """Light (low torque) blue to dark (high torque) red: the load reads off the colour."""
-    out = []
-    for i in range(count):
-        x = i / max(count - 1, 1)
-        r, g, b = colorsys.hsv_to_rgb(0.62 * (1.0 - x), 0.85, 0.95 - 0.35 * x)
-        out.append((int(255 * r), int(255 * g), int(255 * b)))
-    return out
 
 
 def map_series(m: OperatingMap) -> dict[str, tuple[str, np.ndarray]]:
@@ -63,15 +52,16 @@ def write_operating_map(s: Scenario, m: OperatingMap, *, model: LinearModel,
     for the documents) and return its summary (the torque of the largest Kv as the headline)."""
     n = m.speeds_rpm
     detail = speed_detail(n.min(), n.max(), suffix=f"{m.torques_nm.size}torques")
-    names = [f"T = {t:g} N m" for t in m.torques_nm]
-    colors = torque_colors(m.torques_nm.size)
+    names = [f"T = {t:g} N m ({flank})" for t, flank in zip(m.torques_nm, m.flanks,
+                                                             strict=True)]
+    colors = [tuple(int(255 * x) for x in c[:3]) for c in torque_colours(m)]
     worst = int(np.argmax(m.max_kv))
     with Recording(s.name, "map", detail, target, map_blueprint(m)) as rec:
         record_documents(rec, model, modal)
         idx = index_columns(None, n)
         for entity, (_, values) in map_series(m).items():
             rec.scalars(entity, values, idx, names, colors)
-        text = "\n".join(operating_map_lines(m))
+        text = "\n".join([*operating_map_lines(m), "", *map_mode_lines(m)])
         rec.static(TABLE_ENTITY, rr.TextDocument(f"```\n{text}\n```",
                                                  media_type=rr.MediaType.MARKDOWN))
         out = RunSummary(

@@ -41,3 +41,19 @@ def operating_map_lines(m: OperatingMap) -> list[str]:
         lines.append("  T_L < 0: the coast flank carries the load (its own line of action and "
                      "pressure angle; Fn_bar = |T_L| / |lambda_g| of the coast flank).")
     return lines
+
+
+def map_mode_lines(m: OperatingMap) -> list[str]:
+    """The elastic modes at each torque (Hz; a column per torque) and each mode's largest
+    shift over the torques against the last one (%): where the modes move with the load."""
+    f = m.natural_frequencies_hz
+    lines = ["Elastic modes per load torque (Hz; the Campbell diagram per torque):",
+             "  mode" + "".join(f"  {t:>9.0f}" for t in m.torques_nm) + "   shift %"]
+    for j in range(f.shape[1]):
+        shift = 100.0 * (f[:, j] / f[-1, j] - 1.0)
+        worst = int(np.argmax(np.abs(shift)))
+        lines.append(f"  {j + 1:4d}" + "".join(f"  {x:9.1f}" for x in f[:, j])
+                     + f"  {shift[worst]:+8.2f}")
+    lines.append(f"  shift: the largest change against T_L = {m.torques_nm[-1]:g} N m over the "
+                 "torques (k_bar at that load; on the coast flank its line of action).")
+    return lines

@@ -6,6 +6,8 @@ torque-independent LTE) and the linear model is rebuilt with its k_bar; Kv (reso
 refined as in :func:`~hypoid_mbs.solvers.analytic.kv_curve.dynamic_load_factor`), the DTE
 per mesh order and the bearing factors follow on the common speed grid. The map at the
 scenario's own torque is therefore the ``kv`` curve of the same mesh at that torque.
+A negative torque is the coast flank: the mesh at that torque says so (its ``flank``), and the
+model is built on the coast flank's line of action (``linear_model(..., flank="coast")``).
 """
 
 from __future__ import annotations
@@ -52,7 +54,7 @@ def operating_map(scenario: Scenario, torques_nm, speeds_rpm=None, *,
                   mesh: str = "tooth_pairs", tables: TorqueTables | None = None,
                   orders: int = REPORTED_ORDERS) -> OperatingMap:
     """Kv, DTE of mesh orders 1..``orders`` and bearing factors over ``speeds_rpm`` (default
-    the Kv curve's range) x ``torques_nm`` (N m on the output, drive flank), the mesh taken
+    the Kv curve's range) x ``torques_nm`` (N m on the output; < 0: coast flank), the mesh taken
     at each load from ``mesh`` ("tooth_pairs", "scenario" or "tables" with ``tables``)."""
     t = check_torques(torques_nm)
     n = speed_range() if speeds_rpm is None else check_speeds(speeds_rpm)
