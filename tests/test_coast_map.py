@@ -222,7 +222,8 @@ def test_float_and_tiny_torques_are_refused(seed, torques, match):
 def test_both_flanks_in_one_map_command(tmp_path):
     out = tmp_path / "map.png"
     r = CliRunner().invoke(main, ["map", "seed", "--torques", "-300,-100,100,300",
-                                  "--points", "30", "--plot", str(out)])
+                                  "--mesh", "scenario", "--points", "30", "--plot", str(out),
+                                  "--no-record"])
     assert r.exit_code == 0, r.output
     rows = [line for line in r.output.splitlines()
             if line.strip().startswith(("-300.0", "-100.0", "100.0", "300.0"))]
