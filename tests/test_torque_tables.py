@@ -117,6 +117,8 @@ def test_coast_rows_are_the_coast_flank(tmp_path):
                                  extrapolate=True)
     with pytest.raises(HypoidInputError, match="no coast-flank table"):
         drive_tables.excitation(-1000.0)
+    with pytest.raises(HypoidInputError, match="float"):  # not extrapolated to T = 0
+        wide.excitation(0.0)
 
 
 def _bad(tmp_path, edit) -> str:

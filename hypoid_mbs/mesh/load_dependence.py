@@ -110,7 +110,8 @@ class TorqueTables:
 
     def _rows(self, torque_nm: float) -> np.ndarray:
         """The tables of ``torque_nm``'s flank, refused outside their range (module
-        docstring) unless extrapolating within the flank."""
+        docstring) unless extrapolating within the flank; 0 (float) is no flank's."""
+        check_torques([torque_nm])
         flank = flank_of(torque_nm)
         rows = np.flatnonzero((self.torques_nm < 0.0) == (flank == "coast"))
         if rows.size == 0:
