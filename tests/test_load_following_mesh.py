@@ -49,7 +49,7 @@ def _tables(seed, torques, lte_factors, stiffness_factors) -> TorqueTables:
 @pytest.fixture(scope="module")
 def flat(seed):
     """The scenario's own mesh at every torque, drive and coast."""
-    return _tables(seed, [-1000.0, 250.0, 1500.0, 4000.0], [1.0] * 4, [1.0] * 4)
+    return _tables(seed, [-1000.0, -250.0, 250.0, 1500.0, 4000.0], [1.0] * 5, [1.0] * 5)
 
 
 @pytest.fixture(scope="module")
@@ -147,6 +147,23 @@ def test_per_step_pchip_equals_scipy(loaded):
         assert row[2 * h] == pytest.approx(ex.mean_stiffness, rel=1e-13)
     # held at the ends of the checked interval
     assert table.at(5000.0) == table.at(3000.0) and table.at(0.0) == table.at(1000.0)
+
+
+def test_per_step_pchip_interpolates_each_flank_on_its_own(seed):
+    """With coast rows, each flank's cubic is the tables' own for that flank (a drive row's
+    slopes never see a coast row); across the float band the innermost row of the flank of
+    the torque's sign is held."""
+    tables = _tables(seed, [-1500.0, -800.0, -200.0, 300.0, 900.0, 2500.0],
+                     [1.3, 1.2, 1.1, 1.0, 0.8, 0.7], [0.7, 0.8, 0.85, 0.95, 1.0, 1.05])
+    table = MeshLoadTable.from_tables(tables, -1500.0, 2500.0)
+    h = table.harmonics
+    for torque in [*np.linspace(-1500.0, -200.0, 23), *np.linspace(300.0, 2500.0, 23)]:
+        row = np.array(table.at(torque))
+        ex = tables.excitation(torque)
+        np.testing.assert_allclose(row[:h] + 1j * row[h:2 * h], ex.coefficients,
+                                   rtol=1e-12, atol=1e-22)
+        assert row[2 * h] == pytest.approx(ex.mean_stiffness, rel=1e-13)
+    assert table.at(-50.0) == table.at(-200.0) and table.at(150.0) == table.at(300.0)
 
 
 def test_energy_balance_through_the_impact_with_the_table_mesh(seed):

@@ -65,6 +65,13 @@ from hypoid_mbs.mesh.load_dependence import TorqueTables
 from hypoid_mbs.solvers.multibody.mesh_force import MeshForceLaw
 
 
+def _constant(row: np.ndarray) -> np.ndarray:
+    """One cubic segment (highest power first) that is ``row`` everywhere."""
+    cubic = np.zeros((4, 1, row.size))
+    cubic[3, 0] = row
+    return cubic
+
+
 @dataclass(frozen=True)
 class MeshLoadTable:
     """Precomputed PCHIP of [Re c_1..H, Im c_1..H, k_bar] over torque, on the torque interval
@@ -79,16 +86,28 @@ class MeshLoadTable:
 
     @classmethod
     def from_tables(cls, tables: TorqueTables, lower: float, upper: float) -> MeshLoadTable:
+        """Each flank's tables interpolated on their own, as ``TorqueTables.excitation`` does
+        (a drive row's PCHIP slopes never see a coast row), and the gap between the flanks'
+        innermost tables held at the flank's innermost row: that is the float band of the
+        backlash, where the mesh carries no load and the table is never used for a force."""
         t = np.asarray(tables.torques_nm, dtype=float)
         c = np.asarray(tables.coefficients, dtype=complex)
         y = np.column_stack([c.real, c.imag, np.asarray(tables.mean_stiffness, float)])
-        if t.size == 1:  # one table: constant in torque
-            cubics = np.zeros((4, 1, y.shape[1]))
-            cubics[3, 0] = y[0]
-            breaks = (float(t[0]),)
-        else:
-            pchip = PchipInterpolator(t, y, axis=0, extrapolate=True)
-            cubics, breaks = np.asarray(pchip.c), tuple(float(x) for x in t)
+        pieces: list[tuple[np.ndarray, np.ndarray]] = []  # (breaks, cubics) in torque order
+        for rows in (np.flatnonzero(t < 0.0), np.flatnonzero(t > 0.0)):
+            if rows.size == 1:  # one table on this flank: constant in torque
+                pieces.append((t[rows], _constant(y[rows[0]])))
+            elif rows.size:
+                pchip = PchipInterpolator(t[rows], y[rows], axis=0, extrapolate=True)
+                # segment i starts at its own row; beyond the top row the last cubic goes on
+                # (extrapolation, where allowed: lower/upper bound it)
+                pieces.append((t[rows][:-1], np.asarray(pchip.c)))
+                if t[rows[-1]] < 0.0:  # the coast side's top row, held up to T = 0
+                    pieces.append((t[rows][-1:], _constant(y[rows[-1]])))
+        if (t < 0.0).any() and (t > 0.0).any():  # from T = 0, the drive side's bottom row
+            pieces.insert(len(pieces) - 1, (np.array([0.0]), _constant(y[t > 0.0][0])))
+        breaks = tuple(float(x) for b, _ in pieces for x in b)
+        cubics = np.concatenate([cb for _, cb in pieces], axis=1)
         return cls(breaks, cubics, float(lower), float(upper), c.shape[1],
                    f"LTCA tables at {t[0]:g}..{t[-1]:g} N m")
 
