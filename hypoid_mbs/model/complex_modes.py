@@ -135,9 +135,18 @@ class ComplexModes:
     def _check_off_poles(self, omega: np.ndarray) -> None:
         """Refuse an excitation frequency on an undamped mode's pole
         (:class:`UndampedResonanceError`)."""
-        hit = np.abs(1j * omega[..., None] - self.eigenvalues) <= self.pole_resolution
+        # |i Omega - lambda_k| >= |Re lambda_k| for real Omega: only modes with |Re lambda_k|
+        # near the resolution can be hit (twice it: the computed modulus is exact to an ulp;
+        # none, with every mode damped), so only they are compared (the full broadcast cost
+        # as much as the receptance itself)
+        resolution = self.pole_resolution
+        near = np.flatnonzero(np.abs(self.eigenvalues.real) <= 2.0 * resolution)
+        if near.size == 0:
+            return
+        hit = np.abs(1j * omega[..., None] - self.eigenvalues[near]) <= resolution
         if hit.any():
             *where, k = (int(i) for i in np.argwhere(hit)[0])
+            k = int(near[k])
             j = int(self.undamped_index[k])
             raise UndampedResonanceError(
                 float(omega[tuple(where)]) / (2.0 * np.pi), int(self.elastic_columns[j]),

@@ -29,7 +29,7 @@ import numpy as np
 from scipy.signal import find_peaks
 
 from hypoid_mbs.errors import HypoidInputError
-from hypoid_mbs.model.mesh_dynamics import MAX_SPEED_RPM, mesh_dynamics
+from hypoid_mbs.model.mesh_dynamics import MAX_SPEED_RPM, MeshDynamics, mesh_dynamics
 from hypoid_mbs.model.modal import modal_analysis
 from hypoid_mbs.parameters.scenario import Scenario
 from hypoid_mbs.results.analytic import KvCurve
@@ -100,7 +100,8 @@ def check_speeds(speeds_rpm) -> np.ndarray:
 
 
 def dynamic_load_factor(scenario: Scenario, speeds_rpm=None, *, excitation=None,
-                        bearings: bool = True, max_memory_bytes: int = MAX_WORK_BYTES
+                        bearings: bool = True, max_memory_bytes: int = MAX_WORK_BYTES,
+                        dynamics: MeshDynamics | None = None, resolve_bearings: bool = True
                         ) -> KvCurve:
     """Kv(n_p) = max_t Fn / F_n_bar over ``speeds_rpm`` (default 100-12 000 rpm, 2000 points).
 
@@ -109,9 +110,15 @@ def dynamic_load_factor(scenario: Scenario, speeds_rpm=None, *, excitation=None,
     attributed resonance peaks. A curve whose estimated working memory
     (:func:`working_memory`) exceeds ``max_memory_bytes`` (default 1 GiB) is refused before
     it starts.
+
+    ``dynamics``: the model already built for this scenario and excitation
+    (:func:`~hypoid_mbs.model.mesh_dynamics.mesh_dynamics`; a caller that needs it too, such
+    as the operating map, builds it once). ``resolve_bearings=False`` leaves out the speeds
+    that resolve the bearing factors' peaks (``resonance_bearing_*`` empty; the factors at
+    ``speeds_rpm`` are unchanged): for a caller that reports them on its own grid only.
     """
     n = speed_range() if speeds_rpm is None else check_speeds(speeds_rpm)
-    md = mesh_dynamics(scenario, excitation)
+    md = mesh_dynamics(scenario, excitation) if dynamics is None else dynamics
     need = working_memory(n.size, md.harmonics.size, md.modes.eigenvalues.size,
                           md.outputs.shape[0] if bearings else 1)
     if need > max_memory_bytes:
@@ -126,8 +133,8 @@ def dynamic_load_factor(scenario: Scenario, speeds_rpm=None, *, excitation=None,
     kv = fn_max / f_bar
     extra_n, extra_kv, extra_min = resonance_samples(md, n, kv)
     bearing_kv = bearing_factors(md, B) if bearings else {}
-    bearing_n, extra_bearing = (bearing_samples(md, n, bearing_kv) if bearings
-                                else (np.empty(0), {}))
+    bearing_n, extra_bearing = (bearing_samples(md, n, bearing_kv)
+                                if bearings and resolve_bearings else (np.empty(0), {}))
     all_n = np.concatenate([n, extra_n])
     order = np.argsort(all_n, kind="stable")
     all_kv = np.concatenate([kv, extra_kv])[order]

@@ -65,14 +65,16 @@ def operating_map(scenario: Scenario, torques_nm, speeds_rpm=None, *,
     f_bar, k_bar, pairs, ptp, peak, at_peak, freqs = ([] for _ in range(7))
     for i, torque in enumerate(t):
         s, exc = mesh_at_torque(scenario, torque, mesh, tables)
-        curve = dynamic_load_factor(s, n, excitation=exc)
-        spectrum = transmission_error(s, n, excitation=exc)
+        md = mesh_dynamics(s, exc)  # the model at this load (its k_bar), built once
+        # the map keeps the bearing factors and the DTE on its own grid: their resonance
+        # speeds are not computed (Kv's are: max_kv)
+        curve = dynamic_load_factor(s, n, dynamics=md, resolve_bearings=False)
+        spectrum = transmission_error(s, n, dynamics=md, resolve=False)
         kv[i], fn_min[i] = curve.kv, curve.fn_min
         for m in MEMBERS:
             bearing[m][i] = curve.bearing_kv[m]
         cols = _order_columns(spectrum.harmonics, h)
         dte[i][:, cols >= 0] = np.abs(spectrum.phasors[:, cols[cols >= 0]])
-        md = mesh_dynamics(s, exc)  # the model at this load (its k_bar)
         freqs.append(modal_analysis(md.model).frequencies_hz[1:])
         f_bar.append(curve.static_mesh_force)
         k_bar.append(md.model.mesh_stiffness)
