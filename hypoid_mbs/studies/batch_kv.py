@@ -31,7 +31,8 @@ array operation:
    (e_j . d_k)(l_k . h), in the same real-arithmetic product as the mesh row), bearing
    phasors B_h = (k_b + i Omega c_b) z c_h x_h, F_b_bar = k_b X_bar, and the exact maximum
    of the vector norm by :func:`~hypoid_mbs.solvers.analytic.periodic_extrema.norm_max`
-   on the speeds that can hold the largest one (:func:`_largest_norm`: a bound leaves out
+   on the speeds that can hold the largest one
+   (:func:`~hypoid_mbs.solvers.analytic.periodic_extrema.largest_norm`: a bound leaves out
    nearly all others, ~0.2 % of a study's speeds are refined).
 
 Geometry is computed once per distinct gear set and process (a Dask worker keeps it between
@@ -65,13 +66,11 @@ from hypoid_mbs.model.linear_model import (
 from hypoid_mbs.parameters.scenario import Scenario
 from hypoid_mbs.results.analytic import MEMBERS
 from hypoid_mbs.solvers.analytic.peaks import peak_indices
-from hypoid_mbs.solvers.analytic.periodic_extrema import CHUNK, extrema, norm_max, sampled
+from hypoid_mbs.solvers.analytic.periodic_extrema import extrema, largest_norm
 
 RPM = 2.0 * math.pi / 60.0
 RECEPTANCE_CHUNK = 1  # variants per receptance step (its 2m x S H arrays stay in cache)
 SUPPORT_DOFS = PINION_TRANSLATIONS + GEAR_TRANSLATIONS  # the bearings' rows, 3 per member
-PROBE_PHASES = 8  # phases of the lower bound that selects the speeds norm_max refines
-PRUNE_MARGIN = 1e-9  # relative: far above the bounds' round-off (~1e-15)
 
 
 @dataclass(frozen=True)
@@ -234,39 +233,6 @@ def _receptance(omega: np.ndarray, ev: np.ndarray, r: np.ndarray) -> np.ndarray:
     return g
 
 
-def _largest_norm(mean: np.ndarray, phasors: np.ndarray, orders: np.ndarray) -> np.ndarray:
-    """max over speeds and phases of |mean_b + Re sum_h P_bsh e^{i h phi}| per variant:
-    ``mean`` (B, 3), ``phasors`` (B, S, H, 3) -> (B,).
-
-    Only the speeds that can hold the maximum go to the exact vector-norm extrema
-    (:func:`~hypoid_mbs.solvers.analytic.periodic_extrema.norm_max`): a speed whose upper
-    bound |mean| + sum_h |P_h| (triangle inequality; |Re v| <= |v| for a complex vector v)
-    is below the largest lower bound of its variant - the norm at PROBE_PHASES phases of any
-    of its speeds - cannot (away from resonances that is nearly all of them). The maximum
-    is the same as over all speeds: what is left out is below a value the kept speeds reach.
-    """
-    b, n = phasors.shape[:2]
-    flat = phasors.reshape(b * n, orders.size, 3)
-    # squared norms as sums of the three components (a reduction over the short middle
-    # axis costs several times more)
-    f = sampled(flat, orders, PROBE_PHASES).reshape(b, n, 3, PROBE_PHASES) \
-        + mean[:, None, :, None]
-    lower = np.sqrt(np.max(f[:, :, 0] ** 2 + f[:, :, 1] ** 2 + f[:, :, 2] ** 2,
-                           axis=(1, 2)))  # (B,)
-    comp = np.swapaxes(phasors, 2, 3)  # (B, S, 3, H)
-    size = np.sqrt(sum(comp[:, :, j].real ** 2 + comp[:, :, j].imag ** 2 for j in range(3)))
-    upper = np.linalg.norm(mean, axis=1)[:, None] + size @ np.ones(orders.size)  # (B, S)
-    # the margin: the bounds' own round-off (a few eps of |mean| + sum |P|) never drops a
-    # speed within it of the maximum; a NaN bound drops nothing (norm_max then gives the
-    # NaN the per-variant path gives)
-    keep = np.flatnonzero(~(upper < lower[:, None] * (1.0 - PRUNE_MARGIN)).ravel())
-    top = np.concatenate([norm_max(mean[k // n], flat[k], orders)
-                          for k in np.array_split(keep, max(1, -(-keep.size // CHUNK)))])
-    out = np.full(b, -np.inf)
-    np.maximum.at(out, keep // n, top)
-    return out
-
-
 def _bearing_kv(x: np.ndarray, drive: np.ndarray, omega: np.ndarray, k_b: np.ndarray,
                 c_b: np.ndarray, x_bar: np.ndarray, orders: np.ndarray
                 ) -> dict[str, np.ndarray]:
@@ -287,7 +253,7 @@ def _bearing_kv(x: np.ndarray, drive: np.ndarray, omega: np.ndarray, k_b: np.nda
         np.multiply(omega[:, :, None, :], c_b[:, None, j, None], out=B.imag)
         B *= drive[:, :, None, :]
         B *= x[:, j].transpose(0, 2, 1, 3)
-        out[member] = (_largest_norm(static[:, j], B.swapaxes(2, 3), orders)
+        out[member] = (largest_norm(static[:, j], B.swapaxes(2, 3), orders)
                        / np.linalg.norm(static[:, j], axis=1))
     return out
 

@@ -24,7 +24,7 @@ trigonometric polynomial of degree H = max h. Its extrema are found in two stage
 
 For a vector-valued series (a bearing force in t, r, a) the same is done on |f|^2.
 
-:func:`extrema` of series of orders <= FAST_MAX_ORDER (a Kv curve's 3 LTE harmonics) first
+:func:`extrema` of series of orders <= FAST_MAX_ORDER (a Kv curve's LTE harmonics) first
 takes a cheaper exact path (:func:`_certified`, ~3x faster): it refines only the best sample
 (and a second crest where one comes close) with one Halley step and one evaluation, without
 active sets, and keeps the result where a certificate - a converged step, no higher point in
@@ -51,11 +51,18 @@ WINDOW = 2  # samples either side of the best one that belong to its own crest
 FLAT_CREST = 1.0 / 32.0
 SUBSAMPLES = 8
 # The certified fast path (:func:`_certified`) for series of orders up to FAST_MAX_ORDER.
-FAST_MAX_ORDER = 4
+# Its certificate holds for any order; measured on the seed's tooth-pair mesh (orders 1..24)
+# it proves ~90 % of a map's refinement waveforms and halves their cost (the rest go to the
+# general routine as before).
+FAST_MAX_ORDER = 32
 FAST_WINDOW = 2  # samples either side of a crest's sample covered by the window test
 FAST_NEWTON_STEPS = 2  # evaluations of f..f''' (the last gives the Taylor value)
 FAST_STEP_TOLERANCE = 1e-5  # rad: the value's error is O(step^4) (see _certified)
 CHUNK = 2048  # series per piece of extrema
+# largest_norm: phases of the lower bound that selects the series norm_max refines, and the
+# relative margin of the pruning, far above the bounds' round-off (~1e-15)
+PROBE_PHASES = 8
+PRUNE_MARGIN = 1e-9
 
 
 def grid_points(harmonics: np.ndarray) -> int:
@@ -456,3 +463,45 @@ def norm_max(mean: np.ndarray, phasors: np.ndarray, harmonics: np.ndarray) -> np
     start, value = _starts(objective, cols, lo, mid, hi, spacing, g2_max[rows])
     refined = _ascend(objective, start, value, spacing)
     return np.sqrt(_best_per_row(g.shape[0], rows, refined))
+
+
+def largest_norm(mean: np.ndarray, phasors: np.ndarray, harmonics: np.ndarray) -> np.ndarray:
+    """max over series and phases of |mean_g + Re sum_h P_gsh e^{i h phi}| per group g:
+    ``mean`` (G, m), ``phasors`` (G, S, H, m) -> (G,): the largest of :func:`norm_max` over
+    each group's S series (a study variant's speeds), without refining most of them.
+
+    Only the series that can hold the maximum go to :func:`norm_max`: a series whose upper
+    bound |mean| + sum_h |P_h| (triangle inequality; |Re v| <= |v| for a complex vector v)
+    is below the largest lower bound of its group - the norm at PROBE_PHASES phases of any
+    of its series, values the waveforms do reach - cannot hold it (away from resonances
+    that is nearly all of them). The maximum is the same as over all series: what is left
+    out is below a value the kept series reach.
+    """
+    g, s, h, _ = phasors.shape
+    flat = phasors.reshape(g * s, h, -1)
+    lower, upper = _norm_bounds(mean, phasors, harmonics)
+    # the margin: the bounds' own round-off (a few eps of |mean| + sum |P|) never drops a
+    # series within it of the maximum; a NaN bound drops nothing (norm_max then gives the
+    # NaN an unpruned evaluation gives)
+    keep = np.flatnonzero(~(upper < lower[:, None] * (1.0 - PRUNE_MARGIN)).ravel())
+    top = np.concatenate([norm_max(mean[k // s], flat[k], harmonics)
+                          for k in np.array_split(keep, max(1, -(-keep.size // CHUNK)))])
+    out = np.full(g, -np.inf)
+    np.maximum.at(out, keep // s, top)
+    return out
+
+
+def _norm_bounds(mean: np.ndarray, phasors: np.ndarray, harmonics: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """Of :func:`largest_norm`'s groups: the largest norm at PROBE_PHASES phases over each
+    group's series (G,), a value reached, and each series' upper bound |mean| + sum_h |P_h|
+    (G, S)."""
+    g, s, h, m = phasors.shape
+    # squared norms as sums of the components (a reduction over the short middle axis
+    # costs several times more)
+    f = sampled(phasors.reshape(g * s, h, m), harmonics, PROBE_PHASES).reshape(
+        g, s, m, PROBE_PHASES) + mean[:, None, :, None]
+    lower = np.sqrt(np.max(sum(f[:, :, j] ** 2 for j in range(m)), axis=(1, 2)))
+    comp = np.swapaxes(phasors, 2, 3)  # (G, S, m, H)
+    size = np.sqrt(sum(comp[:, :, j].real ** 2 + comp[:, :, j].imag ** 2 for j in range(m)))
+    return lower, np.linalg.norm(mean, axis=1)[:, None] + size @ np.ones(h)
