@@ -3,35 +3,58 @@
     python benchmarks/bench_map.py [--speeds 200] [--torques 20] [--repeat 3]
 
 Times :func:`hypoid_mbs.solvers.analytic.operating_map.operating_map` with the tooth-pair
-mesh (load re-shared at each torque, 24 harmonics) and with the scenario's 3-harmonic LTE,
-against the same number of single-torque Kv curves (``dynamic_load_factor``, what a user would
-otherwise run once per torque) in the same run; best of ``--repeat``. Reports seconds and the
-ratio map / Kv curves (the map adds the DTE per order and the modes at each load). Most of a
-torque's time is the resonance refinement of its Kv maximum: the extra speeds around every
-predicted resonance of every excited harmonic (24 for the tooth-pair mesh).
+mesh (load re-shared at each torque, 24 harmonics) and with the scenario's 3-harmonic LTE
+against the 2 s target and, in the same run, against a baseline: per torque what the map
+would cost computed from the public calls a user has - the mesh at that load, one
+``dynamic_load_factor`` and one ``transmission_error`` curve (each building its own model and
+resolving the resonance peaks of everything it returns: Kv, the bearing factors, the DTE per
+harmonic) and the modes. The map builds the model once per torque and resolves only the
+maximum it reports (Kv's); the values it reports are the baseline's (checked here: equal to
+1e-12). Best of ``--repeat``, CPU seconds of this process and wall seconds, with the load
+average (the machine is shared: the ratio is what carries over).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import time
 
 import numpy as np
 
 import hypoid_mbs as hm
 from hypoid_mbs.mesh.load_dependence import mesh_at_torque
+from hypoid_mbs.model.mesh_dynamics import mesh_dynamics
+from hypoid_mbs.model.modal import modal_analysis
 from hypoid_mbs.solvers.analytic.operating_map import operating_map
+from hypoid_mbs.solvers.analytic.transmission_error import transmission_error
+
+TARGET_S = 2.0
 
 
-def best(fn, repeat: int) -> tuple[float, float]:
-    """(wall s, CPU s of this process) of the fastest of ``repeat`` runs: on a shared machine
-    the CPU seconds are what the map costs, the wall seconds what the user waits."""
-    times = []
+def best(fn, repeat: int) -> tuple[float, float, object]:
+    """(wall s, CPU s of this process, result) of the fastest of ``repeat`` runs (by CPU): on
+    a shared machine the CPU seconds are what the map costs, the wall seconds what the user
+    waits."""
+    runs = []
     for _ in range(repeat):
         t, c = time.perf_counter(), time.process_time()
-        fn()
-        times.append((time.perf_counter() - t, time.process_time() - c))
-    return min(times)
+        out = fn()
+        runs.append((time.perf_counter() - t, time.process_time() - c, out))
+    return min(runs, key=lambda r: r[1])
+
+
+def baseline(s, torques, n, mesh):
+    """The map's quantities from the public per-curve calls (see the module docstring)."""
+    kv, peak = [], []
+    for t in torques:
+        st, exc = mesh_at_torque(s, t, mesh)
+        curve = hm.dynamic_load_factor(st, n, excitation=exc)
+        transmission_error(st, n, excitation=exc)
+        modal_analysis(mesh_dynamics(st, exc).model)
+        kv.append(curve.kv)
+        peak.append(curve.max_kv)
+    return np.array(kv), np.array(peak)
 
 
 def main() -> None:
@@ -44,18 +67,22 @@ def main() -> None:
     n = np.linspace(500.0, 12000.0, a.speeds)
     torques = np.linspace(100.0, 4000.0, a.torques)
     operating_map(s, torques[:1], n)  # imports and caches outside the timing
-    print(f"operating map, {a.speeds} speeds x {a.torques} torques (best of {a.repeat})")
+    load = os.getloadavg()
+    print(f"operating map, {a.speeds} speeds x {a.torques} torques (best of {a.repeat}; "
+          f"load average {load[0]:.2f} on {os.cpu_count()} cores)")
     for mesh in ("tooth_pairs", "scenario"):
-        (t_map, c_map) = best(lambda mesh=mesh: operating_map(s, torques, n, mesh=mesh), a.repeat)
-
-        def curves(mesh=mesh):
-            for t in torques:
-                st, exc = mesh_at_torque(s, t, mesh)
-                hm.dynamic_load_factor(st, n, excitation=exc)
-        t_kv, c_kv = best(curves, a.repeat)
-        print(f"  {mesh:12s} map {t_map:7.3f} s wall {c_map:7.3f} s CPU   {a.torques} Kv "
-              f"curves {t_kv:7.3f} s wall {c_kv:7.3f} s CPU   ratio (CPU) {c_map / c_kv:5.2f}"
-              f"   per torque {1e3 * c_map / a.torques:6.1f} ms CPU")
+        t_map, c_map, m = best(lambda mesh=mesh: operating_map(s, torques, n, mesh=mesh),
+                               a.repeat)
+        t_ref, c_ref, (kv, peak) = best(lambda mesh=mesh: baseline(s, torques, n, mesh),
+                                        a.repeat)
+        same = bool(np.allclose(m.kv, kv, rtol=1e-12, atol=0)
+                    and np.allclose(m.max_kv, peak, rtol=1e-12, atol=0))
+        print(f"  {mesh:12s} map {c_map:6.2f} s CPU {t_map:6.2f} s wall "
+              f"({1e3 * c_map / a.torques:5.1f} ms CPU per torque)   baseline {c_ref:6.2f} s "
+              f"CPU {t_ref:6.2f} s wall   speed-up {c_ref / c_map:4.1f}x CPU   "
+              f"target {TARGET_S:g} s: {'met' if c_map < TARGET_S else 'NOT met'} (CPU), "
+              f"{'met' if t_map < TARGET_S else 'not met'} (wall)   same values: {same}")
+    print(f"load average after: {os.getloadavg()[0]:.2f}")
 
 
 if __name__ == "__main__":

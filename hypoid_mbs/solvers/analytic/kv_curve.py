@@ -160,21 +160,20 @@ def resonance_grid(md, lo: float, hi: float) -> tuple[np.ndarray, np.ndarray]:
     damped = raw > UNDAMPED
     f = np.abs(lam[upper][damped]) / (2 * np.pi)
     zeta = np.clip(raw[damped], 1e-4, 0.5)
-    speeds, steps = [], []
-    for h in md.harmonics:
-        n_res = 60.0 * f / (h * md.teeth_pinion)
-        for n0, z in zip(n_res, zeta, strict=True):
-            half = WINDOW * z * n0
-            if n0 + half < lo or n0 - half > hi:
-                continue
-            step = z * n0 / RESOLUTION
-            grid = n0 + step * np.arange(-WINDOW * RESOLUTION, WINDOW * RESOLUTION + 1)
-            keep = (grid >= lo) & (grid <= hi)
-            speeds.append(grid[keep])
-            steps.append(np.full(int(keep.sum()), step))
-    if not speeds:
+    # every (harmonic, mode) window at once, in the order of a loop over harmonics, then modes
+    n0 = (60.0 * f[None, :] / (np.asarray(md.harmonics, dtype=float)[:, None]
+                               * md.teeth_pinion)).ravel()
+    z = np.broadcast_to(zeta, (md.harmonics.size, zeta.size)).ravel()
+    half = WINDOW * z * n0
+    inside = ~((n0 + half < lo) | (n0 - half > hi))
+    n0, z = n0[inside], z[inside]
+    if n0.size == 0:
         return np.empty(0), np.empty(0)
-    return np.concatenate(speeds), np.concatenate(steps)
+    step = z * n0 / RESOLUTION
+    grid = n0[:, None] + step[:, None] * np.arange(-WINDOW * RESOLUTION,
+                                                   WINDOW * RESOLUTION + 1)
+    keep = (grid >= lo) & (grid <= hi)
+    return grid[keep], np.broadcast_to(step[:, None], grid.shape)[keep]
 
 
 def _kv_at(md, speeds: np.ndarray) -> np.ndarray:
