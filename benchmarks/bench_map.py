@@ -11,23 +11,29 @@ resolving the resonance peaks of everything it returns: Kv, the bearing factors,
 harmonic) and the modes. The map builds the model once per torque and resolves only the
 maximum it reports (Kv's); the values it reports are the baseline's (checked here: equal to
 1e-12). Best of ``--repeat``, CPU seconds of this process and wall seconds, with the load
-average (the machine is shared: the ratio is what carries over).
+average (the machine is shared: the ratio is what carries over). BLAS single-threaded, as
+the other benchmarks, unless OPENBLAS_NUM_THREADS is set (on this loaded 2-core machine two
+BLAS threads about double the CPU seconds of the same map: they spin in the small products).
 """
 
 from __future__ import annotations
 
-import argparse
 import os
-import time
 
-import numpy as np
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 
-import hypoid_mbs as hm
-from hypoid_mbs.mesh.load_dependence import mesh_at_torque
-from hypoid_mbs.model.mesh_dynamics import mesh_dynamics
-from hypoid_mbs.model.modal import modal_analysis
-from hypoid_mbs.solvers.analytic.operating_map import operating_map
-from hypoid_mbs.solvers.analytic.transmission_error import transmission_error
+import argparse  # noqa: E402
+import time  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+import hypoid_mbs as hm  # noqa: E402
+from hypoid_mbs.mesh.load_dependence import mesh_at_torque  # noqa: E402
+from hypoid_mbs.model.mesh_dynamics import mesh_dynamics  # noqa: E402
+from hypoid_mbs.model.modal import modal_analysis  # noqa: E402
+from hypoid_mbs.solvers.analytic.operating_map import operating_map  # noqa: E402
+from hypoid_mbs.solvers.analytic.transmission_error import transmission_error  # noqa: E402
 
 TARGET_S = 2.0
 
@@ -69,7 +75,8 @@ def main() -> None:
     operating_map(s, torques[:1], n)  # imports and caches outside the timing
     load = os.getloadavg()
     print(f"operating map, {a.speeds} speeds x {a.torques} torques (best of {a.repeat}; "
-          f"load average {load[0]:.2f} on {os.cpu_count()} cores)")
+          f"load average {load[0]:.2f} on {os.cpu_count()} cores; BLAS threads "
+          f"{os.environ['OPENBLAS_NUM_THREADS']})")
     for mesh in ("tooth_pairs", "scenario"):
         t_map, c_map, m = best(lambda mesh=mesh: operating_map(s, torques, n, mesh=mesh),
                                a.repeat)
