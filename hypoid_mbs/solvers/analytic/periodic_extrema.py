@@ -22,7 +22,9 @@ trigonometric polynomial of degree H = max h. Its extrema are found in two stage
    tests compare with a 40 000-point grid, a constructed double crest and 40 000 random
    series against an 8 times denser grid.
 
-For a vector-valued series (a bearing force in t, r, a) the same is done on |f|^2.
+For a vector-valued series (a bearing force in t, r, a) the same is done on |f|^2; the
+largest norm over many series (a study variant's speeds, :func:`largest_norm`) refines only
+the series whose upper bound |mean| + sum |P_h| reaches a value another one is seen to reach.
 
 :func:`extrema` of series of orders <= FAST_MAX_ORDER (a Kv curve's LTE harmonics) first
 takes a cheaper exact path (:func:`_certified`, ~3x faster): it refines only the best sample
