@@ -29,7 +29,7 @@ import numpy as np
 from scipy.signal import find_peaks
 
 from hypoid_mbs.errors import HypoidInputError
-from hypoid_mbs.model.mesh_dynamics import MAX_SPEED_RPM, mesh_dynamics
+from hypoid_mbs.model.mesh_dynamics import MAX_SPEED_RPM, MeshDynamics, mesh_dynamics
 from hypoid_mbs.model.modal import modal_analysis
 from hypoid_mbs.parameters.scenario import Scenario
 from hypoid_mbs.results.analytic import KvCurve
@@ -100,7 +100,8 @@ def check_speeds(speeds_rpm) -> np.ndarray:
 
 
 def dynamic_load_factor(scenario: Scenario, speeds_rpm=None, *, excitation=None,
-                        bearings: bool = True, max_memory_bytes: int = MAX_WORK_BYTES
+                        bearings: bool = True, max_memory_bytes: int = MAX_WORK_BYTES,
+                        dynamics: MeshDynamics | None = None, resolve_bearings: bool = True
                         ) -> KvCurve:
     """Kv(n_p) = max_t Fn / F_n_bar over ``speeds_rpm`` (default 100-12 000 rpm, 2000 points).
 
@@ -109,9 +110,15 @@ def dynamic_load_factor(scenario: Scenario, speeds_rpm=None, *, excitation=None,
     attributed resonance peaks. A curve whose estimated working memory
     (:func:`working_memory`) exceeds ``max_memory_bytes`` (default 1 GiB) is refused before
     it starts.
+
+    ``dynamics``: the model already built for this scenario and excitation
+    (:func:`~hypoid_mbs.model.mesh_dynamics.mesh_dynamics`; a caller that needs it too, such
+    as the operating map, builds it once). ``resolve_bearings=False`` leaves out the speeds
+    that resolve the bearing factors' peaks (``resonance_bearing_*`` empty; the factors at
+    ``speeds_rpm`` are unchanged): for a caller that reports them on its own grid only.
     """
     n = speed_range() if speeds_rpm is None else check_speeds(speeds_rpm)
-    md = mesh_dynamics(scenario, excitation)
+    md = mesh_dynamics(scenario, excitation) if dynamics is None else dynamics
     need = working_memory(n.size, md.harmonics.size, md.modes.eigenvalues.size,
                           md.outputs.shape[0] if bearings else 1)
     if need > max_memory_bytes:
@@ -126,8 +133,8 @@ def dynamic_load_factor(scenario: Scenario, speeds_rpm=None, *, excitation=None,
     kv = fn_max / f_bar
     extra_n, extra_kv, extra_min = resonance_samples(md, n, kv)
     bearing_kv = bearing_factors(md, B) if bearings else {}
-    bearing_n, extra_bearing = (bearing_samples(md, n, bearing_kv) if bearings
-                                else (np.empty(0), {}))
+    bearing_n, extra_bearing = (bearing_samples(md, n, bearing_kv)
+                                if bearings and resolve_bearings else (np.empty(0), {}))
     all_n = np.concatenate([n, extra_n])
     order = np.argsort(all_n, kind="stable")
     all_kv = np.concatenate([kv, extra_kv])[order]
@@ -153,21 +160,20 @@ def resonance_grid(md, lo: float, hi: float) -> tuple[np.ndarray, np.ndarray]:
     damped = raw > UNDAMPED
     f = np.abs(lam[upper][damped]) / (2 * np.pi)
     zeta = np.clip(raw[damped], 1e-4, 0.5)
-    speeds, steps = [], []
-    for h in md.harmonics:
-        n_res = 60.0 * f / (h * md.teeth_pinion)
-        for n0, z in zip(n_res, zeta, strict=True):
-            half = WINDOW * z * n0
-            if n0 + half < lo or n0 - half > hi:
-                continue
-            step = z * n0 / RESOLUTION
-            grid = n0 + step * np.arange(-WINDOW * RESOLUTION, WINDOW * RESOLUTION + 1)
-            keep = (grid >= lo) & (grid <= hi)
-            speeds.append(grid[keep])
-            steps.append(np.full(int(keep.sum()), step))
-    if not speeds:
+    # every (harmonic, mode) window at once, in the order of a loop over harmonics, then modes
+    n0 = (60.0 * f[None, :] / (np.asarray(md.harmonics, dtype=float)[:, None]
+                               * md.teeth_pinion)).ravel()
+    z = np.broadcast_to(zeta, (md.harmonics.size, zeta.size)).ravel()
+    half = WINDOW * z * n0
+    inside = ~((n0 + half < lo) | (n0 - half > hi))
+    n0, z = n0[inside], z[inside]
+    if n0.size == 0:
         return np.empty(0), np.empty(0)
-    return np.concatenate(speeds), np.concatenate(steps)
+    step = z * n0 / RESOLUTION
+    grid = n0[:, None] + step[:, None] * np.arange(-WINDOW * RESOLUTION,
+                                                   WINDOW * RESOLUTION + 1)
+    keep = (grid >= lo) & (grid <= hi)
+    return grid[keep], np.broadcast_to(step[:, None], grid.shape)[keep]
 
 
 def _kv_at(md, speeds: np.ndarray) -> np.ndarray:
