@@ -61,7 +61,7 @@ def final_drive_recording(tmp_path_factory):
     speeds = np.linspace(500.0, 12000.0, 120)
     model = six_dof_model(s)
     curve = six_dof_curve(s, speeds)
-    ten = dynamic_load_factor(s, speeds, bearings=False).kv
+    ten = dynamic_load_factor(s, speeds, bearings=False)
     folder = tmp_path_factory.mktemp("sixdof")
     summary = write_six_dof(s, model, curve, ten, report="report text",
                             target=RecordingTarget(directory=folder))
@@ -77,17 +77,21 @@ def test_recorded_series_are_the_result_arrays_bit_for_bit(final_drive_recording
                                 "dte/amplitude_um"})
     names = list(curve.bearing_kv)
     assert len(names) == 4  # final_drive: two bearings per member
-    factor = np.column_stack([curve.bearing_kv[b] for b in names])
+    n_b = curve.bearing_resolved(names[0])[0]
+    factor = np.column_stack([curve.bearing_resolved(b)[1] for b in names])
     static = np.array([np.linalg.norm(curve.static_bearing_forces[b][:3]) for b in names])
     assert np.array_equal(data["bearing_force/factor"].matrix(), factor)
     assert np.array_equal(data["bearing_force/peak_n"].matrix(), factor * static)
-    assert np.array_equal(data["kv/analytic"].scalars(), curve.kv)
-    assert np.array_equal(data["kv/ten_dof"].scalars(), ten)
+    # Kv with its peaks resolved between the speeds (what the summary's maximum is of)
+    assert np.array_equal(data["kv/analytic"].scalars(), curve.resolved()[1])
+    assert np.array_equal(data["kv/ten_dof"].scalars(), ten.resolved()[1])
     assert np.array_equal(data["misalignment/translation_um"].matrix(),
                           1e6 * curve.misalignment_amplitude[:, :3])
     assert np.array_equal(data["dte/amplitude_um"].matrix(), 1e6 * np.abs(curve.dte.phasors))
     # on the pinion-speed timeline, one row per speed
     speed = data["bearing_force/peak_n"].indexes["speed (rpm)"]
+    assert np.array_equal(speed, np.rint(n_b).astype(np.int64))
+    speed = data["dte/amplitude_um"].indexes["speed (rpm)"]
     assert np.array_equal(speed, np.rint(curve.speeds_rpm).astype(np.int64))
 
 

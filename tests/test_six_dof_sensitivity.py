@@ -62,8 +62,8 @@ def test_refined_kv_max_equals_a_dense_grid_maximum():
     s = hm.load_scenario("final_drive")
     coarse = np.linspace(100.0, 12000.0, 300)
     got = refined_kv_max(s, s.layout, coarse)
-    grid_max = six_dof_curve(s, coarse, bearings=False).kv_max
-    n0 = six_dof_curve(s, coarse, bearings=False).speed_at_kv_max
+    kv = six_dof_curve(s, coarse, bearings=False).kv  # the grid's own values
+    grid_max, n0 = float(np.max(kv)), float(coarse[int(np.argmax(kv))])
     dense = six_dof_curve(s, np.arange(n0 - 60.0, n0 + 60.0, 0.05), bearings=False).kv_max
     assert abs(got - dense) <= 1e-6
     assert dense - grid_max > 1e-5

@@ -47,19 +47,33 @@ def _layout_scenario():
     return scenario_from_dict(raw, "layout.toml")
 
 
-def test_tilts_locked_kv_and_bearing_factors_equal_the_ten_dof_curve():
+@pytest.mark.parametrize("gyroscopic", [True, False])
+def test_tilts_locked_kv_and_bearing_factors_equal_the_ten_dof_curve(gyroscopic):
     """Direct solve on the constrained 14-DOF model against the 10-DOF solver's complex-mode
     superposition: two methods, one system. Round-off: both are exact; their difference is
-    the conditioning of the dynamic stiffness (~1e4 near resonance) times eps, 1e-10."""
+    the conditioning of the dynamic stiffness (~1e4 near resonance) times eps, 1e-10. With
+    the tilts locked the spin acts on nothing (G1 lives on the tilts), so the Campbell
+    crossings are the standstill resonances and the refined maxima (Kv and each bearing's
+    factor, resolved between the speeds) are the 10-DOF curve's, at the same speeds (the
+    resonance grids differ by the eigenvalues' round-off, ~1e-9 rpm)."""
     ten = dynamic_load_factor(SEED, SPEEDS)
     six = six_dof_curve(SEED, SPEEDS, layout=point_layout(SEED, (0.004, 0.15)),
-                        lock_tilts=True)
+                        lock_tilts=True, gyroscopic=gyroscopic)
     np.testing.assert_allclose(six.kv, ten.kv, rtol=1e-10)
     np.testing.assert_allclose(six.fn_min, ten.fn_min, rtol=0, atol=1e-10 * ten.fn_max.max())
     for member in ("pinion", "gear"):
-        np.testing.assert_allclose(six.bearing_kv[f"{member} support"],
-                                   ten.bearing_kv[member], rtol=1e-10)
-    assert six.kv_max == pytest.approx(float(np.max(ten.kv)), rel=1e-10)
+        name = f"{member} support"
+        np.testing.assert_allclose(six.bearing_kv[name], ten.bearing_kv[member], rtol=1e-10)
+        (k6, n6), (k10, n10) = six.bearing_peak(name), ten.bearing_peak(member)
+        assert k6 == pytest.approx(k10, rel=1e-10) and n6 == pytest.approx(n10, abs=1e-6)
+        assert k6 > float(np.max(ten.bearing_kv[member]))  # resolved above the grid's
+    assert six.kv_max == pytest.approx(ten.max_kv, rel=1e-10)
+    assert six.speed_at_kv_max == pytest.approx(ten.speed_of_max_kv, abs=1e-6)
+    assert six.kv_max > float(np.max(ten.kv)) + 1e-4  # the refinement does act here
+    # every 10-DOF resonance sample has a 14-DOF one at its speed (degenerate modes give
+    # grids equal to round-off that np.unique may keep twice, so the counts may differ)
+    near = np.abs(np.subtract.outer(ten.resonance_speeds_rpm, six.resonance_speeds_rpm))
+    assert near.min(axis=1).max() < 1e-6
 
 
 def test_phasors_equal_a_direct_solve_with_and_without_gyroscopics():

@@ -118,13 +118,13 @@ def sixdof(scenario: str, from_rpm: float, to_rpm: float, points: int, gyroscopi
     report = "\n".join([
         f"Scenario {s.name}: {s.description}", bearing_report(model),
         whirl_report(f_rest, f_top, scores, to_rpm, f_ten, mode_energies(model)),
-        curve_report(curve, ten.kv), dte_report(curve), peaks_report(peaks)])
+        curve_report(curve, ten), dte_report(curve), peaks_report(peaks)])
     click.echo(report)
     # the layout is part of this output's name (the 10-DOF names leave it out)
     path = plot_file or logs_directory() / figure_name(s, "sixdof", {
         "from": from_rpm, "to": to_rpm, "points": points, "gyroscopic": gyroscopic,
         "layout": repr(s.layout)})
-    png = save_six_dof_plot(curve, path, ten.kv, f"Six-DOF members on their bearings, {s.name}",
+    png = save_six_dof_plot(curve, path, ten, f"Six-DOF members on their bearings, {s.name}",
                             scenario_footnote(s, FOOTNOTE))
     click.echo(f"  wrote {png}")
     if sensitivity:
@@ -139,7 +139,7 @@ def sixdof(scenario: str, from_rpm: float, to_rpm: float, points: int, gyroscopi
         from hypoid_mbs.outputs.recording.six_dof import write_six_dof
 
         recorded = write_six_dof(
-            s, model, curve, ten.kv, report=report, target=recording,
+            s, model, curve, ten, report=report, target=recording,
             peaks=[{"speed_rpm": p.speed_rpm, "kv": p.kv, "harmonic": p.harmonic,
                     "mode": p.mode, "mode_label": p.label,
                     "mode_frequency_hz": p.frequency_hz} for p in peaks],

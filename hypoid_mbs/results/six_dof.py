@@ -5,7 +5,7 @@ Frozen containers only; the physics is in :mod:`hypoid_mbs.solvers.analytic.six_
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -41,14 +41,52 @@ class SixDofCurve:
     # included): the mesh deflection minus its static part, as the 10-DOF one
     # (:mod:`hypoid_mbs.results.transmission_error`); its resonance samples if refined.
     dte: TransmissionErrorSpectrum
+    # Extra speeds that resolve the Kv peaks between the user's speeds (grids around the
+    # Campbell crossings, then finer around each local maximum), with Kv and min Fn there;
+    # likewise for the bearing factors. Not part of the arrays above.
+    resonance_speeds_rpm: np.ndarray = field(default_factory=lambda: np.empty(0))
+    resonance_kv: np.ndarray = field(default_factory=lambda: np.empty(0))
+    resonance_fn_min: np.ndarray = field(default_factory=lambda: np.empty(0))
+    resonance_bearing_speeds_rpm: np.ndarray = field(default_factory=lambda: np.empty(0))
+    resonance_bearing_kv: dict[str, np.ndarray] = field(default_factory=dict)
+
+    def resolved(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(speeds, Kv, min Fn) at the user's and the resonance speeds, ascending: the curve
+        with its peaks resolved (what to plot, record and take the maximum of)."""
+        return _merged(self.speeds_rpm, self.resonance_speeds_rpm,
+                       (self.kv, self.resonance_kv), (self.fn_min, self.resonance_fn_min))
+
+    def bearing_resolved(self, name: str) -> tuple[np.ndarray, np.ndarray]:
+        """(speeds, dynamic factor) of bearing ``name`` with its resonance samples."""
+        return _merged(self.speeds_rpm, self.resonance_bearing_speeds_rpm,
+                       (self.bearing_kv[name], self.resonance_bearing_kv.get(
+                           name, np.empty(0))))
+
+    def bearing_peak(self, name: str) -> tuple[float, float]:
+        """(max dynamic factor, its speed) of bearing ``name``, peaks resolved."""
+        n, k = self.bearing_resolved(name)
+        i = int(np.argmax(k))
+        return float(k[i]), float(n[i])
 
     @property
     def kv_max(self) -> float:
-        return float(np.max(self.kv))
+        """The maximum Kv, peaks resolved whatever the user's grid."""
+        return float(np.max(self.resolved()[1]))
 
     @property
     def speed_at_kv_max(self) -> float:
-        return float(self.speeds_rpm[int(np.argmax(self.kv))])
+        n, kv, _ = self.resolved()
+        return float(n[int(np.argmax(kv))])
+
+
+def _merged(n: np.ndarray, extra_n: np.ndarray, *columns: tuple[np.ndarray, np.ndarray]
+            ) -> tuple[np.ndarray, ...]:
+    """The speeds n and extra_n together, ascending, and each (at n, at extra_n) column."""
+    if extra_n.size == 0:  # a column without resonance samples (bearings=False)
+        return (n, *(a for a, _ in columns))
+    order = np.argsort(np.concatenate([n, extra_n]), kind="stable")
+    return (np.concatenate([n, extra_n])[order],
+            *(np.concatenate([a, b])[order] for a, b in columns))
 
 
 @dataclass(frozen=True)

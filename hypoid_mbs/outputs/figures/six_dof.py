@@ -10,28 +10,30 @@ import matplotlib
 matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 from hypoid_mbs.outputs.figures.footnote import place_footnote  # noqa: E402
 from hypoid_mbs.outputs.figures.kv_curve import save_figure  # noqa: E402
 from hypoid_mbs.outputs.reports.six_dof import MISALIGNMENT_ROWS  # noqa: E402
+from hypoid_mbs.results.analytic import KvCurve  # noqa: E402
 from hypoid_mbs.results.six_dof import SixDofCurve  # noqa: E402
 
 
-def six_dof_figure(curve: SixDofCurve, ten_kv: np.ndarray | None = None, title: str = "",
+def six_dof_figure(curve: SixDofCurve, ten: KvCurve | None = None, title: str = "",
                    note: str = "") -> Figure:
+    """Kv (both models' peaks resolved between the speeds), the bearing factors (likewise)
+    and the misalignment amplitudes (at the speeds given)."""
     n = curve.speeds_rpm
     fig, axes = plt.subplots(3, 1, figsize=(10, 9), dpi=110, sharex=True)
     ax = axes[0]
-    ax.plot(n, curve.kv, lw=1.3, label="14-DOF (six-DOF members on their bearings)")
-    if ten_kv is not None:
-        ax.plot(n, ten_kv, lw=1.0, ls="--", label="10-DOF model of the same file")
+    ax.plot(*curve.resolved()[:2], lw=1.3, label="14-DOF (six-DOF members on their bearings)")
+    if ten is not None:
+        ax.plot(*ten.resolved()[:2], lw=1.0, ls="--", label="10-DOF model of the same file")
     ax.set_ylabel("dynamic load factor Kv")
     ax.legend(fontsize=8)
     ax = axes[1]
-    for name, k in curve.bearing_kv.items():
-        ax.plot(n, k, lw=1.1, label=name)
+    for name in curve.bearing_kv:
+        ax.plot(*curve.bearing_resolved(name), lw=1.1, label=name)
     ax.set_ylabel("bearing dynamic factor\nmax |F(t)| / |F static|")
     ax.legend(fontsize=8)
     ax = axes[2]
@@ -56,6 +58,6 @@ def six_dof_figure(curve: SixDofCurve, ten_kv: np.ndarray | None = None, title: 
     return place_footnote(fig, note)
 
 
-def save_six_dof_plot(curve: SixDofCurve, path: str | Path, ten_kv: np.ndarray | None = None,
+def save_six_dof_plot(curve: SixDofCurve, path: str | Path, ten: KvCurve | None = None,
                       title: str = "", note: str = "") -> Path:
-    return save_figure(six_dof_figure(curve, ten_kv, title, note), path)
+    return save_figure(six_dof_figure(curve, ten, title, note), path)

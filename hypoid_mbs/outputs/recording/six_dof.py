@@ -22,6 +22,7 @@ from hypoid_mbs.outputs.recording.stream import Recording, index_columns
 from hypoid_mbs.outputs.recording.summary import RunSummary, intervals
 from hypoid_mbs.outputs.recording.target import RecordingTarget, speed_detail
 from hypoid_mbs.parameters.scenario import Scenario
+from hypoid_mbs.results.analytic import KvCurve
 from hypoid_mbs.results.six_dof import SixDofCurve
 
 COMMAND = "sixdof"
@@ -35,11 +36,15 @@ ARROW_FRACTION = 1.0
 MISALIGNMENT_LABELS = ("delta E (um)", "delta P (um)", "delta G (um)")
 
 
-def bearing_peak_forces(curve: SixDofCurve) -> dict[str, np.ndarray]:
-    """max_t |F(t)| (N) of each bearing's force (t, r, a) on the housing over speed: its
-    dynamic factor times its static force's magnitude."""
-    return {name: k * float(np.linalg.norm(curve.static_bearing_forces[name][:3]))
-            for name, k in curve.bearing_kv.items()}
+def bearing_peak_forces(curve: SixDofCurve) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """(speeds, max_t |F(t)| (N)) of each bearing's force (t, r, a) on the housing, its
+    peaks resolved between the speeds: its dynamic factor times its static force's
+    magnitude."""
+    out = {}
+    for name in curve.bearing_kv:
+        n, k = curve.bearing_resolved(name)
+        out[name] = n, k * float(np.linalg.norm(curve.static_bearing_forces[name][:3]))
+    return out
 
 
 def bearing_points(model: SixDofModel) -> dict[str, np.ndarray]:
@@ -129,20 +134,25 @@ def record_bearings(rec: Recording, model: SixDofModel, scale_n_per_mm: float) -
         "|---|---|---|---|", *rows])
 
 
-def write_six_dof(s: Scenario, model: SixDofModel, curve: SixDofCurve, ten_kv: np.ndarray, *,
+def write_six_dof(s: Scenario, model: SixDofModel, curve: SixDofCurve, ten: KvCurve, *,
                   report: str, peaks: Iterable[dict] = (),
                   target: RecordingTarget | None = None,
                   notes: Iterable[str] = ()) -> RunSummary:
-    """Record the 14-DOF curve ``curve`` of ``model`` (scenario ``s``) beside ``ten_kv``,
-    the 10-DOF model's Kv at the same speeds; ``report``: the command's printed 14-DOF
-    report (a document); ``peaks``: the attributed Kv peaks as dictionaries (speed_rpm, kv,
-    harmonic, mode_label, mode_frequency_hz). Returns the summary stored in the file."""
+    """Record the 14-DOF curve ``curve`` of ``model`` (scenario ``s``) beside ``ten``, the
+    10-DOF model's Kv curve at the same speeds (both with their peaks resolved between the
+    speeds); ``report``: the command's printed 14-DOF report (a document); ``peaks``: the
+    attributed Kv peaks as dictionaries (speed_rpm, kv, harmonic, mode_label,
+    mode_frequency_hz). In 3D, besides the bearings and their static forces, the members at
+    their displaced poses over one mesh cycle at the speed of maximum Kv
+    (:func:`record_steady_poses`). Returns the summary stored in the file."""
     n = np.asarray(curve.speeds_rpm, float)
     detail = speed_detail(n.min(), n.max())
     peak_forces = bearing_peak_forces(curve)
     largest = max((float(np.linalg.norm(f)) for f in static_force_vectors(model).values()),
                   default=0.0)
     scale = arrow_scale_n_per_mm(model, largest)
+    n_all, kv_all, fn_min_all = curve.resolved()
+    n10, kv10, _ = ten.resolved()
     with Recording(s.name, COMMAND, detail, target,
                    six_dof_blueprint(scale, curve.harmonics)) as rec:
         md = rr.MediaType.MARKDOWN
@@ -152,15 +162,21 @@ def write_six_dof(s: Scenario, model: SixDofModel, curve: SixDofCurve, ten_kv: n
         bearings_doc = record_bearings(rec, model, scale) if rec.active else ""
         rec.static("docs/bearings", rr.TextDocument(bearings_doc, media_type=md))
         idx = index_columns(None, n)
-        rec.scalars("kv/analytic", curve.kv, idx, "Kv 14-DOF", ANALYTIC_RGB, ANALYTIC_WIDTH)
-        rec.scalars("kv/ten_dof", np.asarray(ten_kv, float), idx, "Kv 10-DOF", TEN_DOF_RGB)
-        rec.scalars("fn_min/analytic", curve.fn_min, idx, "min Fn 14-DOF (N)", ANALYTIC_RGB)
+        rec.scalars("kv/analytic", kv_all, index_columns(None, n_all), "Kv 14-DOF",
+                    ANALYTIC_RGB, ANALYTIC_WIDTH)
+        rec.scalars("kv/ten_dof", kv10, index_columns(None, n10), "Kv 10-DOF", TEN_DOF_RGB)
+        rec.scalars("fn_min/analytic", fn_min_all, index_columns(None, n_all),
+                    "min Fn 14-DOF (N)", ANALYTIC_RGB)
         names = list(peak_forces)
         if names:
+            # every bearing is resolved at the same extra speeds (curve.bearing_resolved)
+            n_b = peak_forces[names[0]][0]
+            idx_b = index_columns(None, n_b)
             rec.scalars("bearing_force/peak_n",
-                        np.column_stack([peak_forces[b] for b in names]), idx, names)
+                        np.column_stack([peak_forces[b][1] for b in names]), idx_b, names)
             rec.scalars("bearing_force/factor",
-                        np.column_stack([curve.bearing_kv[b] for b in names]), idx, names)
+                        np.column_stack([curve.bearing_resolved(b)[1] for b in names]),
+                        idx_b, names)
         amp = curve.misalignment_amplitude
         if amp.size:
             rec.scalars("misalignment/translation_um", 1e6 * amp[:, :3], idx,
@@ -169,20 +185,20 @@ def write_six_dof(s: Scenario, model: SixDofModel, curve: SixDofCurve, ten_kv: n
                         "delta Sigma (mrad)")
         rec.scalars("dte/amplitude_um", 1e6 * np.abs(curve.dte.phasors), idx,
                     [f"h = {int(h)}" for h in curve.harmonics])
-        i10 = int(np.argmax(ten_kv))
+        i10 = int(np.argmax(kv10))
         out = RunSummary(
             scenario=s.name, description=s.description, source=s.source, command=COMMAND,
             detail=detail, static_mesh_force_n=curve.static_mesh_force,
             speeds_rpm=[float(n.min()), float(n.max())],
             kv_analytic=curve.kv_max, speed_at_kv_analytic_rpm=curve.speed_at_kv_max,
             peaks=list(peaks),
-            contact_loss={"analytic": intervals(n, curve.fn_min < 0),
+            contact_loss={"analytic": intervals(n_all, fn_min_all < 0),
                           "unit": {"analytic": "rpm"}},
             notes=[f"14-DOF model, {'with' if curve.gyroscopic else 'without'} gyroscopic "
-                   f"moments; 10-DOF model of the same file: max Kv {ten_kv[i10]:.4f} at "
-                   f"{n[i10]:.0f} rpm",
-                   *[f"bearing {b}: max |F| {peak_forces[b].max() / 1e3:.3f} kN at "
-                     f"{n[int(np.argmax(peak_forces[b]))]:.0f} rpm" for b in names],
+                   f"moments; 10-DOF model of the same file: max Kv {kv10[i10]:.4f} at "
+                   f"{n10[i10]:.0f} rpm (both with their peaks resolved between the speeds)",
+                   *[f"bearing {b}: max |F| {f.max() / 1e3:.3f} kN at "
+                     f"{nb[int(np.argmax(f))]:.0f} rpm" for b, (nb, f) in peak_forces.items()],
                    *[f"DTE mesh order {int(h)}: peak {a:.3f} um at {at:.0f} rpm"
                      for h, (a, at) in zip(curve.harmonics, map(curve.dte.peak, range(
                          curve.harmonics.size)), strict=True)],

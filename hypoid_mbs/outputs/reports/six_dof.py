@@ -7,6 +7,7 @@ import numpy as np
 
 from hypoid_mbs.model.six_dof_model import SixDofModel
 from hypoid_mbs.model.six_dof_modes import ModeEnergy
+from hypoid_mbs.results.analytic import KvCurve
 from hypoid_mbs.results.six_dof import BearingSensitivity, SixDofCurve
 
 MISALIGNMENT_ROWS = (  # name, what it is, unit factor and unit
@@ -59,25 +60,25 @@ def whirl_report(f_rest: np.ndarray, f_top: np.ndarray, scores: np.ndarray, top_
     return "\n".join(lines)
 
 
-def curve_report(curve: SixDofCurve, ten_kv: np.ndarray | None = None) -> str:
-    """Kv, each bearing's dynamic factor and the misalignment at the mesh over speed."""
+def curve_report(curve: SixDofCurve, ten: KvCurve | None = None) -> str:
+    """Kv, each bearing's dynamic factor and the misalignment at the mesh over speed; the
+    maxima resolved between the speeds (for ``ten``, the 10-DOF curve, likewise)."""
     n = curve.speeds_rpm
     gyro = "with" if curve.gyroscopic else "without"
     lines = [f"Kv (14-DOF, {gyro} gyroscopic moments; {n.size} speeds "
-             f"{n[0]:.0f}-{n[-1]:.0f} rpm): max {curve.kv_max:.4f} at "
-             f"{curve.speed_at_kv_max:.0f} rpm"]
-    if ten_kv is not None:
-        i = int(np.argmax(ten_kv))
-        lines.append(f"  10-DOF model of the same file, same speeds: max {ten_kv[i]:.4f} at "
-                     f"{n[i]:.0f} rpm")
-    fn_min = float(np.min(curve.fn_min))
+             f"{n[0]:.0f}-{n[-1]:.0f} rpm, peaks resolved between them): max "
+             f"{curve.kv_max:.4f} at {curve.speed_at_kv_max:.0f} rpm"]
+    if ten is not None:
+        lines.append(f"  10-DOF model of the same file, same speeds: max {ten.max_kv:.4f} at "
+                     f"{ten.speed_of_max_kv:.0f} rpm")
+    fn_min = float(np.min(curve.resolved()[2]))
     lines.append(f"  min Fn = {fn_min / 1e3:.3f} kN: " + (
         "the mesh stays loaded" if fn_min > 0 else
         "the teeth separate there and the linear result is invalid"))
     lines.append("Bearing dynamic factors max_t |F(t)| / |F_bar| (force t, r, a):")
-    for name, k in curve.bearing_kv.items():
-        i = int(np.argmax(k))
-        lines.append(f"  {name:<20}{k[i]:8.4f} at {n[i]:.0f} rpm")
+    for name in curve.bearing_kv:
+        k, at = curve.bearing_peak(name)
+        lines.append(f"  {name:<20}{k:8.4f} at {at:.0f} rpm")
     lines.append("Misalignment at the mesh (pinion relative to gear at the mean point, the "
                  "members' turning excluded): static at the load, dynamic amplitude")
     amp = curve.misalignment_amplitude

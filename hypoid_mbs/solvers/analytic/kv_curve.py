@@ -147,24 +147,30 @@ def resonance_grid(md, lo: float, hi: float) -> tuple[np.ndarray, np.ndarray]:
     applies at each of them (rpm)."""
     lam = md.modes.eigenvalues
     upper = lam.imag > 0  # one of each conjugate pair
-    raw = md.modes.damping_ratios[upper]
+    f = np.abs(lam[upper]) / (2 * np.pi)
+    n_res = 60.0 * f[None, :] / (np.asarray(md.harmonics)[:, None] * md.teeth_pinion)  # (H, j)
+    zeta = np.broadcast_to(md.modes.damping_ratios[upper], n_res.shape)
+    return resonance_windows(n_res.ravel(), zeta.ravel(), lo, hi)
+
+
+def resonance_windows(n_res: np.ndarray, zeta: np.ndarray, lo: float, hi: float
+                      ) -> tuple[np.ndarray, np.ndarray]:
+    """The grids of :func:`resonance_grid` around given resonance speeds ``n_res`` (rpm),
+    each of half-power half-width ``zeta`` n_res, inside [lo, hi]: speeds and the spacing at
+    each. (Separate so that a model whose modes move with speed can give its own n_res.)"""
     # An undamped mode (no damper acts on it: with a damped mesh, one the mesh does not move)
     # has no finite peak to resolve, and its exact resonance n_jh makes its modal term 0/0.
-    damped = raw > UNDAMPED
-    f = np.abs(lam[upper][damped]) / (2 * np.pi)
-    zeta = np.clip(raw[damped], 1e-4, 0.5)
+    damped = zeta > UNDAMPED
     speeds, steps = [], []
-    for h in md.harmonics:
-        n_res = 60.0 * f / (h * md.teeth_pinion)
-        for n0, z in zip(n_res, zeta, strict=True):
-            half = WINDOW * z * n0
-            if n0 + half < lo or n0 - half > hi:
-                continue
-            step = z * n0 / RESOLUTION
-            grid = n0 + step * np.arange(-WINDOW * RESOLUTION, WINDOW * RESOLUTION + 1)
-            keep = (grid >= lo) & (grid <= hi)
-            speeds.append(grid[keep])
-            steps.append(np.full(int(keep.sum()), step))
+    for n0, z in zip(n_res[damped], np.clip(zeta[damped], 1e-4, 0.5), strict=True):
+        half = WINDOW * z * n0
+        if n0 + half < lo or n0 - half > hi:
+            continue
+        step = z * n0 / RESOLUTION
+        grid = n0 + step * np.arange(-WINDOW * RESOLUTION, WINDOW * RESOLUTION + 1)
+        keep = (grid >= lo) & (grid <= hi)
+        speeds.append(grid[keep])
+        steps.append(np.full(int(keep.sum()), step))
     if not speeds:
         return np.empty(0), np.empty(0)
     return np.concatenate(speeds), np.concatenate(steps)
@@ -205,7 +211,8 @@ def bearing_samples(md, n: np.ndarray, bearing_kv: dict[str, np.ndarray]
 
 
 def refined_samples(md, n: np.ndarray, values: np.ndarray,
-                    evaluate: Callable[[np.ndarray], np.ndarray], maxima: list[int]
+                    evaluate: Callable[[np.ndarray], np.ndarray], maxima: list[int],
+                    resonances: tuple[np.ndarray, np.ndarray] | None = None
                     ) -> tuple[np.ndarray, np.ndarray]:
     """A quantity of the steady response (columns of ``values``, its value at the user's
     speeds ``n``; ``evaluate(speeds)`` computes it elsewhere) at speeds that resolve the
@@ -214,10 +221,12 @@ def refined_samples(md, n: np.ndarray, values: np.ndarray,
     user's speeds. The same speeds for every column (so each column's maximum over ``n`` and
     them is resolved). Returns (speeds, values there), sorted, without the user's speeds.
     Every maximum a report prints (Kv, the DTE per harmonic, the bearing factors) is
-    refined so, whatever the user's grid."""
+    refined so, whatever the user's grid. ``resonances``: (n_res, zeta) to start from
+    instead of ``md``'s modes (:func:`resonance_windows`; ``md`` is then not read)."""
     q = values.shape[1]
     lo, hi = float(n[0]), float(n[-1])
-    coarse, step = resonance_grid(md, lo, hi)
+    coarse, step = (resonance_grid(md, lo, hi) if resonances is None
+                    else resonance_windows(*resonances, lo, hi))
     coarse, first = np.unique(coarse, return_index=True)
     step = step[first]
     if coarse.size == 0 or n.size < 2 and lo == hi:

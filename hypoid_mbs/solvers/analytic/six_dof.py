@@ -12,6 +12,11 @@ Excitation as in the 10-DOF solver (:mod:`steady_state`): F_h = (k_bar + i w c) 
 P_h = (k_bar + i w c)(h^T X_h - c_h), Kv = max_t Fn / F_n_bar (:func:`periodic_extrema.
 extrema`); the DTE D_h = h^T X_h comes from the same phasors (h with its rotational
 part). A bearing's phasor is (K_b + i w C_b) d_h, d_h its displacement in its frame.
+
+Peaks between the user's speeds are resolved as on the 10-DOF curve (the shared
+:func:`~hypoid_mbs.solvers.analytic.kv_curve.refined_samples`), but the grids start from the
+resonances of the spinning model: the speeds where each whirl branch meets each mesh order on
+the Campbell diagram (:func:`campbell_crossings`), not the standstill modes.
 """
 
 from __future__ import annotations
@@ -22,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.signal import find_peaks
 
-from hypoid_mbs.model.complex_modes import ComplexModes, complex_modes
+from hypoid_mbs.model.complex_modes import complex_modes
 from hypoid_mbs.model.six_dof_model import MEMBER_LOCAL, TILTS, SixDofModel, excited_model
 from hypoid_mbs.model.six_dof_modes import mode_energies
 from hypoid_mbs.parameters.layout import Layout
@@ -82,29 +87,39 @@ def six_dof_curve(scenario: Scenario, speeds_rpm=None, *, layout: Layout | None 
     ``speeds_rpm`` (default 100-12 000 rpm, 2000 points) on the 14-DOF model of the
     scenario's layout (or ``layout``); ``gyroscopic`` (default on) switches G(Omega);
     ``bearings=False`` leaves the bearing factors and misalignment amplitudes empty (Kv
-    only); ``refine_dte`` adds the DTE at the speeds that resolve its peaks
-    (:func:`dte_resonances`)."""
+    only). Kv and the bearing factors are also evaluated at the speeds that resolve their
+    peaks between the user's speeds, as the 10-DOF curve's (:func:`refined_samples`, started
+    from the Campbell crossings :func:`campbell_crossings`); ``refine_dte`` does the same
+    for the DTE."""
     n = speed_range() if speeds_rpm is None else check_speeds(speeds_rpm)
     model, exc = excited_model(scenario, layout, excitation=excitation, lock_tilts=lock_tilts)
     harmonics = np.asarray(exc.harmonics)
     coeffs = np.asarray(exc.coefficients, dtype=complex)
     X, z = dof_phasors(model, n, harmonics, coeffs, gyroscopic)
+    # Kv, the bearing factors and the DTE are refined one by one (each around its own peaks,
+    # as the 10-DOF curve does) from the same crossings, so the coarse grids coincide: their
+    # phasors are solved once (_PhasorCache).
+    cache = _PhasorCache(model, harmonics, coeffs, gyroscopic)
+    crossings = campbell_crossings(model, harmonics, gyroscopic)
     D = X @ model.mesh_vector  # DTE phasors h^T X_h, from the same solve as Kv
     z_p = model.scenario.gear_set.teeth_pinion
-    refined = dte_resonances(model, n, D, harmonics, coeffs, gyroscopic) if refine_dte else {}
-    P = z * (D - coeffs)
     f_bar = model.static_mesh_force
-    fn_max, fn_min = extrema(f_bar, P, harmonics)
-    w = z_p * RPM * np.multiply.outer(n, harmonics)
+    fn_max, fn_min = _mesh_force_extrema(model, X, z, coeffs, harmonics)
+    kv_n, kv_extra = refined_samples(
+        None, n, np.column_stack([fn_max / f_bar, fn_min]),
+        lambda x: np.column_stack(_mesh_force_extrema(model, *cache(x), coeffs, harmonics))
+        / [f_bar, 1.0], [0], crossings)  # min Fn is not a maximum to resolve
+    refined = _refined_dte(model, n, D, cache, crossings) if refine_dte else {}
+    P = z * (D - coeffs)
     static = model.static_bearing_forces()
-    phasors, factors = {}, {}
-    for name, d in (model.bearing_outputs if bearings else {}).items():
-        disp = X @ d.T  # (S, H, 6)
-        B = disp @ model.bearing_stiffness[name].T \
-            + 1j * w[..., None] * (disp @ model.bearing_damping[name].T)
-        phasors[name] = B
-        mean = static[name][:3]
-        factors[name] = norm_max(mean, B[..., :3], harmonics) / np.linalg.norm(mean)
+    phasors = _bearing_phasors(model, X, n, harmonics) if bearings else {}
+    factors = _bearing_factors(static, phasors, harmonics)
+    names = list(factors)
+    bearing_n, bearing_extra = refined_samples(
+        None, n, np.column_stack([factors[b] for b in names]),
+        lambda x: np.column_stack(list(_bearing_factors(
+            static, _bearing_phasors(model, cache(x)[0], x, harmonics), harmonics).values())),
+        list(range(len(names))), crossings) if names else (np.empty(0), np.empty((0, 0)))
     A = X @ model.misalignment_outputs.T  # (S, H, 4)
     amp = np.empty((n.size, 4) if bearings else (0, 4))
     for j in range(4 if bearings else 0):
@@ -117,43 +132,150 @@ def six_dof_curve(scenario: Scenario, speeds_rpm=None, *, layout: Layout | None 
         static_misalignment=model.static_misalignment(), misalignment_phasors=A,
         misalignment_amplitude=amp, dte=TransmissionErrorSpectrum(
             speeds_rpm=n, harmonics=harmonics, phasors=D, lte_coefficients=coeffs,
-            lambda_g=float(model.geometry.lambda_g), teeth_pinion=int(z_p), **refined))
+            lambda_g=float(model.geometry.lambda_g), teeth_pinion=int(z_p), **refined),
+        resonance_speeds_rpm=kv_n, resonance_kv=kv_extra[:, 0],
+        resonance_fn_min=kv_extra[:, 1], resonance_bearing_speeds_rpm=bearing_n,
+        resonance_bearing_kv={b: bearing_extra[:, i] for i, b in enumerate(names)})
 
 
-@dataclass(frozen=True)
-class _Resonances:
-    """What :func:`~hypoid_mbs.solvers.analytic.kv_curve.refined_samples` reads of a mesh
-    dynamics: the modes whose resonances it samples, the harmonics and z_p."""
-
-    modes: ComplexModes
-    harmonics: np.ndarray
-    teeth_pinion: int
+def _mesh_force_extrema(model: SixDofModel, X: np.ndarray, z: np.ndarray,
+                        coefficients: np.ndarray, harmonics: np.ndarray
+                        ) -> tuple[np.ndarray, np.ndarray]:
+    """max_t and min_t Fn of each speed: P_h = z_h (h^T X_h - c_h) about F_n_bar."""
+    P = z * (X @ model.mesh_vector - coefficients)
+    return extrema(model.static_mesh_force, P, harmonics)
 
 
-def dte_resonances(model: SixDofModel, n: np.ndarray, D: np.ndarray, harmonics: np.ndarray,
-                   coefficients: np.ndarray, gyroscopic: bool = True) -> dict:
+def _bearing_phasors(model: SixDofModel, X: np.ndarray, speeds: np.ndarray,
+                     harmonics: np.ndarray) -> dict[str, np.ndarray]:
+    """Each bearing's force phasors (S, H, 6) on the housing, (K_b + i w C_b) d_h."""
+    w = model.scenario.gear_set.teeth_pinion * RPM * np.multiply.outer(speeds, harmonics)
+    out = {}
+    for name, d in model.bearing_outputs.items():
+        disp = X @ d.T  # (S, H, 6)
+        out[name] = disp @ model.bearing_stiffness[name].T \
+            + 1j * w[..., None] * (disp @ model.bearing_damping[name].T)
+    return out
+
+
+def _bearing_factors(static: dict[str, np.ndarray], phasors: dict[str, np.ndarray],
+                     harmonics: np.ndarray) -> dict[str, np.ndarray]:
+    """max_t |F(t)| / |F_bar| of each bearing's force (t, r, a)."""
+    return {name: norm_max(static[name][:3], B[..., :3], harmonics)
+            / np.linalg.norm(static[name][:3]) for name, B in phasors.items()}
+
+
+class _PhasorCache:
+    """dof_phasors of a model at given speeds, each speed array solved once (the refinement
+    of Kv, the bearing factors and the DTE evaluates the same crossing grid)."""
+
+    def __init__(self, model: SixDofModel, harmonics: np.ndarray, coefficients: np.ndarray,
+                 gyroscopic: bool):
+        self._args = (model, harmonics, coefficients, gyroscopic)
+        self._done: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
+
+    def __call__(self, speeds: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        key = np.asarray(speeds, dtype=float).tobytes()
+        if key not in self._done:
+            model, harmonics, coefficients, gyroscopic = self._args
+            self._done[key] = dof_phasors(model, speeds, harmonics, coefficients, gyroscopic)
+        return self._done[key]
+
+
+def _refined_dte(model: SixDofModel, n: np.ndarray, D: np.ndarray, cache: _PhasorCache,
+                 crossings: tuple[np.ndarray, np.ndarray]) -> dict:
     """The DTE at speeds that resolve each harmonic's peaks between the speeds ``n`` (D its
-    phasors there), as the 10-DOF DTE (:func:`refined_samples`): grids around the
-    spin-free modes' resonances, then a finer one around every local maximum of |D_h| on
-    them and ``n``. The spin shifts a whirl resonance from its spin-free speed; a peak it
-    moves out of its grid is still refined where the union shows it as a local maximum.
-    Returns the :class:`TransmissionErrorSpectrum` fields of the resonance samples."""
-    free = model.free
-    sub = np.ix_(free, free)
-    modes = complex_modes(model.M[sub], model.K[sub], model.C[sub],
-                          (model.elastic_omega2, model.elastic_shapes[free]))
-    h = harmonics.size
+    phasors there), as the 10-DOF DTE (:func:`refined_samples` on |D_h|, from the Campbell
+    crossings). Returns the :class:`TransmissionErrorSpectrum` fields of those samples."""
+    h = D.shape[1]
 
     def columns(speeds: np.ndarray) -> np.ndarray:  # |D_h|, Re D_h, Im D_h
-        d = dof_phasors(model, speeds, harmonics, coefficients, gyroscopic)[0] \
-            @ model.mesh_vector
+        d = cache(speeds)[0] @ model.mesh_vector
         return np.concatenate([np.abs(d), d.real, d.imag], axis=1)
 
     values = np.concatenate([np.abs(D), D.real, D.imag], axis=1)
-    md = _Resonances(modes, harmonics, int(model.scenario.gear_set.teeth_pinion))
-    extra_n, extra = refined_samples(md, n, values, columns, list(range(h)))
+    extra_n, extra = refined_samples(None, n, values, columns, list(range(h)), crossings)
     return {"resonance_speeds_rpm": extra_n,
             "resonance_phasors": extra[:, h:2 * h] + 1j * extra[:, 2 * h:]}
+
+
+# Relative change of a crossing speed that ends its iteration: far below the grids' spacing
+# (zeta n / RESOLUTION ~ 1e-3 n), whose finer pass then finds the peak itself; without spin
+# the first step is exact.
+CROSSING_TOLERANCE = 1e-7
+CROSSING_ITERATIONS = 60
+SLOPE_STEP = 1e-4  # relative speed step of the branch slope's difference
+
+
+def spinning_eigenvalues(model: SixDofModel, speeds_rpm, gyroscopic: bool = True
+                         ) -> np.ndarray:
+    """(S, m) the damped elastic eigenvalues lambda_j (Im > 0, ascending |lambda|; NaN where a
+    mode is overdamped) of M q'' + (C + Omega_p G1) q' + K q = 0 at each pinion speed.
+
+    On the mass-normalised undamped elastic modes Phi (K Phi = M Phi Lambda), in first-order
+    form [[0, I], [-Lambda, -Phi^T (C + Omega_p G1) Phi]]: exact, because K, C and G1 all
+    annihilate the rigid-body mode from both sides (a rigid rotation stretches no shaft or
+    mesh, and G1 acts on psi = theta a as -I_p [a]x a = 0). One batched eigvals for all
+    speeds."""
+    phi = model.elastic_shapes[model.free]
+    sub = np.ix_(model.free, model.free)
+    ce, ge = phi.T @ model.C[sub] @ phi, phi.T @ model.G1[sub] @ phi
+    m = phi.shape[1]
+    spin = RPM * np.atleast_1d(np.asarray(speeds_rpm, dtype=float)) * float(gyroscopic)
+    A = np.zeros((spin.size, 2 * m, 2 * m))
+    A[:, :m, m:] = np.eye(m)
+    A[:, m:, :m] = -np.diag(model.elastic_omega2)
+    A[:, m:, m:] = -(ce + spin[:, None, None] * ge)
+    lam = np.linalg.eigvals(A)
+    key = np.where(lam.imag > 0, np.abs(lam), np.inf)
+    lam = np.take_along_axis(lam, np.argsort(key, axis=1), axis=1)[:, :m]
+    return np.where(lam.imag > 0, lam, np.nan)
+
+
+def campbell_crossings(model: SixDofModel, harmonics: np.ndarray, gyroscopic: bool = True
+                       ) -> tuple[np.ndarray, np.ndarray]:
+    """Every resonance speed of the spinning model and its relative half-power half-width:
+    (n_jh, zeta_jh) of each elastic branch j and mesh harmonic h (flat arrays), what
+    :func:`~hypoid_mbs.solvers.analytic.kv_curve.refined_samples` starts its grids from.
+
+    With gyroscopics the poles move with the speed, lambda_j = lambda_j(n), so the response
+    term r / (i w - lambda_j(n)), w = h z_p 2 pi n / 60 = beta n, peaks where the order line
+    meets the branch on the Campbell diagram, beta n = |lambda_j(n)| (not at the standstill
+    resonance 60 f_j(0) / (h z_p)). Solved by the fixed point n <- |lambda_j(n)| / beta from
+    the standstill resonance: it contracts by s = |lambda_j|'(n) / beta per step, the
+    branch's slope over the order line's (a whirl frequency rises with the spin at most
+    I_p / I_d <= 2 times the member's spin, the order line h z_p times the pinion's, so
+    |s| <= 2 / z_p). Width: with |lambda_j(n)| ~ beta n_jh (1 + s (n / n_jh - 1)) near the
+    crossing, |i w - lambda_j|^2 = (zeta beta n_jh)^2 + (beta (1 - s) (n - n_jh))^2, half
+    power at |n - n_jh| = zeta n_jh / |1 - s|: the standstill zeta n_jh (1 - s = 1 without
+    spin) widened for a forward whirl, narrowed for a backward one. s by a difference of
+    relative step SLOPE_STEP. Branch j is the j-th |lambda| at each speed
+    (continuous in n even where branches cross)."""
+    z_p = model.scenario.gear_set.teeth_pinion
+    beta = (2 * np.pi / 60.0) * z_p * np.asarray(harmonics, dtype=float)[:, None]  # (H, 1)
+    lam0 = spinning_eigenvalues(model, [0.0], gyroscopic)[0]
+    m = lam0.size
+    branch = np.broadcast_to(np.arange(m), (beta.size, m)).ravel()
+    rate = np.broadcast_to(beta, (beta.size, m)).ravel()
+    n = (np.abs(lam0)[None, :] / beta).ravel()
+    ok = np.isfinite(n)
+    n, branch, rate = n[ok], branch[ok], rate[ok]
+
+    def branch_at(speeds: np.ndarray) -> np.ndarray:  # lambda of each crossing's branch
+        return spinning_eigenvalues(model, speeds, gyroscopic)[np.arange(speeds.size), branch]
+
+    for _ in range(CROSSING_ITERATIONS):
+        lam = branch_at(n)
+        new = np.abs(lam) / rate
+        done = np.all(np.abs(new - n) <= CROSSING_TOLERANCE * n)
+        n, at = new, n
+        if done:
+            break
+    # the slope by a one-sided difference at the last iterate (within the tolerance of n)
+    slope = (np.abs(branch_at(at * (1 + SLOPE_STEP))) - np.abs(lam)) / (SLOPE_STEP * at) / rate
+    zeta = -lam.real / np.abs(lam) / np.abs(1.0 - slope)
+    keep = np.isfinite(n) & np.isfinite(zeta)
+    return n[keep], zeta[keep]
 
 
 def whirl_frequencies(model: SixDofModel, speeds_rpm, gyroscopic: bool = True) -> np.ndarray:
@@ -232,8 +354,9 @@ PEAK_PROMINENCE = 0.01  # of the curve's range: smaller bumps are not reported
 def attributed_peaks(model: SixDofModel, curve: SixDofCurve) -> list[AttributedPeak]:
     """The curve's peaks (prominence PEAK_PROMINENCE of its range), each with the mode and
     mesh harmonic whose resonance speed (frequencies at that speed, with the curve's
-    gyroscopic switch) lies nearest."""
-    kv, n = curve.kv, curve.speeds_rpm
+    gyroscopic switch) lies nearest; found on the resolved curve (its resonance samples
+    included, :meth:`SixDofCurve.resolved`)."""
+    n, kv, _ = curve.resolved()
     span = float(kv.max() - kv.min())
     if span <= 0:
         return []
