@@ -49,6 +49,8 @@ class SixDofCurve:
     resonance_fn_min: np.ndarray = field(default_factory=lambda: np.empty(0))
     resonance_bearing_speeds_rpm: np.ndarray = field(default_factory=lambda: np.empty(0))
     resonance_bearing_kv: dict[str, np.ndarray] = field(default_factory=dict)
+    # The steady response over one mesh cycle at the speed of maximum Kv (its phasors).
+    cycle_at_kv_max: SteadyCycle | None = None
 
     def resolved(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(speeds, Kv, min Fn) at the user's and the resonance speeds, ascending: the curve
@@ -117,3 +119,44 @@ class BearingSensitivity:
     parameter: str
     frequencies: np.ndarray  # (m,) d f_j (Hz/mm) or (dlog f_j / dlog k)
     kv_max: float  # d Kv_max (per mm) or dlog Kv_max / dlog k (the speed grid's maximum)
+
+
+@dataclass(frozen=True)
+class SteadyCycle:
+    """The steady response at one pinion speed over a mesh cycle, from its phasors:
+    X(phi) = X_bar + Re sum_h X_h e^{i h phi}, phi the mesh phase (2 pi per tooth passing,
+    t = phi / omega_m, omega_m = z_p Omega_p)."""
+
+    speed_rpm: float
+    teeth_pinion: int
+    harmonics: np.ndarray  # (H,)
+    static_state: np.ndarray  # (14,) X_bar
+    dof_phasors: np.ndarray  # (H, 14) X_h
+
+    @property
+    def mesh_frequency(self) -> float:
+        """omega_m = z_p Omega_p (rad/s)."""
+        return self.teeth_pinion * self.speed_rpm * 2.0 * np.pi / 60.0
+
+    def phases(self, frames: int) -> np.ndarray:
+        """``frames`` mesh phases equally spaced over one cycle, from 0."""
+        return 2.0 * np.pi * np.arange(frames) / frames
+
+    def displacements(self, phases: np.ndarray) -> np.ndarray:
+        """(F, 14) X(phi) at the given mesh phases."""
+        rot = np.exp(1j * np.multiply.outer(np.asarray(phases, float), self.harmonics))
+        return self.static_state + (rot @ self.dof_phasors).real
+
+    def velocities(self, phases: np.ndarray) -> np.ndarray:
+        """(F, 14) X'(phi) = Re sum_h i h omega_m X_h e^{i h phi}."""
+        rot = np.exp(1j * np.multiply.outer(np.asarray(phases, float), self.harmonics))
+        return (rot @ (1j * self.mesh_frequency * self.harmonics[:, None]
+                       * self.dof_phasors)).real
+
+    def bearing_loads(self, model, phases: np.ndarray) -> dict[str, np.ndarray]:
+        """(F, 6) each bearing's load on the housing in its frame over the phases:
+        K_b d + C_b d' (``model``: the SixDofModel the phasors are of)."""
+        x, v = self.displacements(phases), self.velocities(phases)
+        return {name: x @ d.T @ model.bearing_stiffness[name].T
+                + v @ d.T @ model.bearing_damping[name].T
+                for name, d in model.bearing_outputs.items()}

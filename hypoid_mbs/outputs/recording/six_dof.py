@@ -2,7 +2,9 @@
 timeline: Kv of the 14-DOF model beside the 10-DOF model's, each bearing's peak force and
 dynamic factor, the misalignment amplitudes at the mesh and the DTE per mesh order; in 3D the
 pitch cones, each member's axis through its bearings, the bearings as points and a static
-force arrow per bearing (its scale in the arrows' labels, the view's name and a document)."""
+force arrow per bearing (its scale in the view's name and a document), and the members at
+their displaced poses, exaggerated, over one mesh cycle at the speed of maximum Kv with each
+bearing's force at each instant (:mod:`.member_poses`)."""
 
 from __future__ import annotations
 
@@ -12,18 +14,20 @@ from collections.abc import Iterable
 import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
+import rerun.blueprint.archetypes as rrba
 
 from hypoid_mbs.model.six_dof_model import SixDofModel, frame_matrix
 from hypoid_mbs.outputs.recording.blueprint import TIMELINES, _plot, _text
 from hypoid_mbs.outputs.recording.documents import record_summary, scenario_markdown
 from hypoid_mbs.outputs.recording.kv_curve import ANALYTIC_RGB, ANALYTIC_WIDTH
+from hypoid_mbs.outputs.recording.member_poses import eye, log_member_poses, pose_scale
 from hypoid_mbs.outputs.recording.scene import MEMBERS, record_scene
 from hypoid_mbs.outputs.recording.stream import Recording, index_columns
 from hypoid_mbs.outputs.recording.summary import RunSummary, intervals
 from hypoid_mbs.outputs.recording.target import RecordingTarget, speed_detail
 from hypoid_mbs.parameters.scenario import Scenario
 from hypoid_mbs.results.analytic import KvCurve
-from hypoid_mbs.results.six_dof import SixDofCurve
+from hypoid_mbs.results.six_dof import SixDofCurve, SteadyCycle
 
 COMMAND = "sixdof"
 TEN_DOF_RGB = (40, 110, 200)
@@ -80,7 +84,29 @@ def arrow_scale_n_per_mm(model: SixDofModel, largest_n: float) -> float:
     return max(m * decade for m in (1.0, 2.0, 5.0) if m * decade <= raw)
 
 
-def six_dof_blueprint(scale_n_per_mm: float, harmonics: np.ndarray) -> rrb.Blueprint:
+CYCLE_FRAMES = 32  # frames of the mesh cycle the members are animated over
+
+
+def cycle_frames(model: SixDofModel, cycle: SteadyCycle, frames: int = CYCLE_FRAMES
+                 ) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
+    """One mesh cycle of the steady response ``cycle``: the times (s), the (frames, 14)
+    displacements X_bar + Re sum_h X_h e^{i h phi} and each bearing's force on the housing
+    (frames, 3) in global components (N)."""
+    phi = cycle.phases(frames)
+    loads = cycle.bearing_loads(model, phi)
+    forces = {}
+    for member in MEMBERS:
+        r = frame_matrix(getattr(model.geometry, member))
+        for b in model.bearings[member]:
+            forces[b.name] = loads[b.name][:, :3] @ r.T
+    return phi / cycle.mesh_frequency, cycle.displacements(phi), forces
+
+
+def six_dof_blueprint(scale_n_per_mm: float, harmonics: np.ndarray,
+                      pose: tuple[float, float] | None = None,
+                      camera: rrba.EyeControls3D | None = None) -> rrb.Blueprint:
+    """``pose``: (exaggeration, speed in rpm) of the members' animated cycle, if recorded;
+    ``camera``: the 3D view's eye (rerun's fit-all if None)."""
     kv = _plot("/kv", "Kv = max Fn / static Fn: 14-DOF orange, 10-DOF blue")
     tabs = rrb.Tabs(
         _plot("/bearing_force/peak_n", "Bearing force max_t |F(t)| (N), per bearing"),
@@ -91,8 +117,12 @@ def six_dof_blueprint(scale_n_per_mm: float, harmonics: np.ndarray) -> rrb.Bluep
               + ", ".join(str(int(h)) for h in harmonics)),
         name="Bearings, misalignment, DTE")
     left = rrb.Vertical(kv, tabs, row_shares=[2, 3])
-    view = rrb.Spatial3DView(origin="/world", name="Bearings and static bearing forces "
-                             f"(arrow 1 mm = {scale_n_per_mm:g} N)")
+    name = f"Bearings, static bearing forces red (arrow 1 mm = {scale_n_per_mm:g} N)"
+    if pose is not None:
+        name = (f"Members displaced x{pose[0]:g} over one mesh cycle at {pose[1]:.0f} rpm "
+                f"(max Kv; play sim_time), bearing forces: static red, dynamic purple "
+                f"(1 mm = {scale_n_per_mm:g} N)")
+    view = rrb.Spatial3DView(origin="/world", name=name, eye_controls=camera)
     docs = rrb.Tabs(_text("/docs/summary", "Summary"), _text("/docs/six_dof", "14-DOF report"),
                     _text("/docs/bearings", "Bearings"), _text("/docs/scenario", "Scenario"),
                     name="Documents")
@@ -134,6 +164,22 @@ def record_bearings(rec: Recording, model: SixDofModel, scale_n_per_mm: float) -
         "|---|---|---|---|", *rows])
 
 
+def poses_markdown(scale: float, speed_rpm: float, scale_n_per_mm: float) -> str:
+    """What the animated members in the 3D view are."""
+    return "\n".join([
+        "## The members over one mesh cycle", "",
+        f"The blue (pinion) and orange (gear) outlines - axis, pitch cone rims and generators, "
+        f"a ring at each bearing seat - are the members at their displaced poses, translations "
+        f"and tilts **exaggerated {scale:g} times**, over one mesh cycle of the steady "
+        f"response at {speed_rpm:.0f} rpm (the speed of maximum Kv): the static deflection "
+        "under the load plus the mesh harmonics' motion. The translucent cones are the "
+        "members at rest. Switch the timeline to sim_time and play it to see the cycle; on "
+        "the speed timeline the view shows its last frame. The purple arrow at each "
+        "bearing is its force on the housing at that instant (static plus dynamic), at the "
+        f"static arrows' scale, 1 mm per {scale_n_per_mm:g} N. The members' turning about "
+        "their own axes (the transmission error) is not drawn."])
+
+
 def write_six_dof(s: Scenario, model: SixDofModel, curve: SixDofCurve, ten: KvCurve, *,
                   report: str, peaks: Iterable[dict] = (),
                   target: RecordingTarget | None = None,
@@ -153,13 +199,22 @@ def write_six_dof(s: Scenario, model: SixDofModel, curve: SixDofCurve, ten: KvCu
     scale = arrow_scale_n_per_mm(model, largest)
     n_all, kv_all, fn_min_all = curve.resolved()
     n10, kv10, _ = ten.resolved()
-    with Recording(s.name, COMMAND, detail, target,
-                   six_dof_blueprint(scale, curve.harmonics)) as rec:
+    cycle = curve.cycle_at_kv_max
+    if cycle is not None:
+        times, moved, forces = cycle_frames(model, cycle)
+        k = pose_scale(model, moved)
+    with Recording(s.name, COMMAND, detail, target, six_dof_blueprint(
+            scale, curve.harmonics, None if cycle is None else (k, cycle.speed_rpm),
+            eye(model))) as rec:
         md = rr.MediaType.MARKDOWN
         rec.static("docs/scenario", rr.TextDocument(scenario_markdown(s), media_type=md))
         rec.static("docs/six_dof", rr.TextDocument(f"```\n{report}\n```", media_type=md))
         record_scene(rec, model.geometry, s)
         bearings_doc = record_bearings(rec, model, scale) if rec.active else ""
+        if cycle is not None:
+            log_member_poses(rec, model, times, moved, forces, k, newtons_per_mm=scale,
+                             speeds_rpm=np.full(times.size, cycle.speed_rpm))
+            bearings_doc += "\n\n" + poses_markdown(k, cycle.speed_rpm, scale)
         rec.static("docs/bearings", rr.TextDocument(bearings_doc, media_type=md))
         idx = index_columns(None, n)
         rec.scalars("kv/analytic", kv_all, index_columns(None, n_all), "Kv 14-DOF",
@@ -202,7 +257,10 @@ def write_six_dof(s: Scenario, model: SixDofModel, curve: SixDofCurve, ten: KvCu
                    *[f"DTE mesh order {int(h)}: peak {a:.3f} um at {at:.0f} rpm"
                      for h, (a, at) in zip(curve.harmonics, map(curve.dte.peak, range(
                          curve.harmonics.size)), strict=True)],
-                   f"3D view: static bearing forces as arrows, 1 mm = {scale:g} N",
+                   f"3D view: static bearing forces as arrows, 1 mm = {scale:g} N"
+                   + ("" if cycle is None else
+                      f"; members displaced x{k:g} over one mesh cycle at "
+                      f"{cycle.speed_rpm:.0f} rpm (sim_time), dynamic bearing forces"),
                    *notes])
         record_summary(rec, out)
     return out

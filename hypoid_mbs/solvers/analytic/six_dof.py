@@ -32,7 +32,7 @@ from hypoid_mbs.model.six_dof_model import MEMBER_LOCAL, TILTS, SixDofModel, exc
 from hypoid_mbs.model.six_dof_modes import mode_energies
 from hypoid_mbs.parameters.layout import Layout
 from hypoid_mbs.parameters.scenario import Scenario
-from hypoid_mbs.results.six_dof import SixDofCurve
+from hypoid_mbs.results.six_dof import SixDofCurve, SteadyCycle
 from hypoid_mbs.results.transmission_error import TransmissionErrorSpectrum
 from hypoid_mbs.solvers.analytic.kv_curve import check_speeds, refined_samples, speed_range
 from hypoid_mbs.solvers.analytic.periodic_extrema import extrema, norm_max
@@ -120,6 +120,10 @@ def six_dof_curve(scenario: Scenario, speeds_rpm=None, *, layout: Layout | None 
         lambda x: np.column_stack(list(_bearing_factors(
             static, _bearing_phasors(model, cache(x)[0], x, harmonics), harmonics).values())),
         list(range(len(names))), crossings) if names else (np.empty(0), np.empty((0, 0)))
+    n_all = np.concatenate([n, kv_n])
+    peak = float(n_all[int(np.argmax(np.concatenate([fn_max / f_bar, kv_extra[:, 0]])))])
+    cycle = SteadyCycle(peak, int(z_p), harmonics, model.static_state,
+                        dof_phasors(model, np.array([peak]), harmonics, coeffs, gyroscopic)[0][0])
     A = X @ model.misalignment_outputs.T  # (S, H, 4)
     amp = np.empty((n.size, 4) if bearings else (0, 4))
     for j in range(4 if bearings else 0):
@@ -135,7 +139,8 @@ def six_dof_curve(scenario: Scenario, speeds_rpm=None, *, layout: Layout | None 
             lambda_g=float(model.geometry.lambda_g), teeth_pinion=int(z_p), **refined),
         resonance_speeds_rpm=kv_n, resonance_kv=kv_extra[:, 0],
         resonance_fn_min=kv_extra[:, 1], resonance_bearing_speeds_rpm=bearing_n,
-        resonance_bearing_kv={b: bearing_extra[:, i] for i, b in enumerate(names)})
+        resonance_bearing_kv={b: bearing_extra[:, i] for i, b in enumerate(names)},
+        cycle_at_kv_max=cycle)
 
 
 def _mesh_force_extrema(model: SixDofModel, X: np.ndarray, z: np.ndarray,
