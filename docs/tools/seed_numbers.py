@@ -115,6 +115,75 @@ def _peak(i: int):
     return _curve().peaks[i]
 
 
+@cache
+def _six_dof(lock_tilts: bool = False):
+    """final_drive's 14-DOF model, its curve (peaks resolved) and the attributed peak of
+    max Kv, as ``hypoid-mbs sixdof final_drive`` computes them (the kv grid); with
+    ``lock_tilts`` the same layout with the tilts constrained (what the tilts change)."""
+    import hypoid_mbs as hm
+    from hypoid_mbs.model.six_dof_model import six_dof_model
+    from hypoid_mbs.solvers.analytic.six_dof import attributed_peaks, six_dof_curve
+
+    lo, hi, n = KV_GRID_RPM
+    s = hm.load_scenario("final_drive")
+    model = six_dof_model(s, lock_tilts=lock_tilts)
+    curve = six_dof_curve(s, np.linspace(lo, hi, n), lock_tilts=lock_tilts)
+    return model, curve, max(attributed_peaks(model, curve), key=lambda p: p.kv)
+
+
+def _six_dof_bearing_max(lock_tilts: bool = False) -> float:
+    curve = _six_dof(lock_tilts)[1]
+    return max(curve.bearing_peak(b)[0] for b in curve.bearing_kv)
+
+
+def _lowest_bearing_mode_hz() -> float:
+    """final_drive's lowest mode whose strain energy is mostly in the bearings (Hz)."""
+    from hypoid_mbs.model.six_dof_modes import mode_energies
+
+    model = _six_dof()[0]
+    f = np.sqrt(model.elastic_omega2) / (2 * np.pi)
+    return float(next(fj for fj, e in zip(f, mode_energies(model), strict=True)
+                      if "bearings" in e.label.split("/")[0]))
+
+
+def _whirl_change_pct() -> float:
+    from hypoid_mbs.solvers.analytic.six_dof import whirl_frequencies
+
+    model = _six_dof()[0]
+    rest, top = whirl_frequencies(model, [0.0])[0], whirl_frequencies(model, [KV_GRID_RPM[1]])[0]
+    return 100 * float(np.max(np.abs(top / rest - 1)))
+
+
+# The 14-DOF final_drive beside the seed (the README's comparison; not seed figures, but
+# checked the same way).
+FINAL_DRIVE: dict[str, tuple[str, Callable[[], float]]] = {
+    "final_drive_max_kv": ("final_drive 14-DOF max Kv", lambda: _six_dof()[1].kv_max),
+    "final_drive_speed_of_max_kv_rpm": ("final_drive 14-DOF speed of max Kv (rpm)",
+                                        lambda: _six_dof()[1].speed_at_kv_max),
+    "final_drive_peak_mode_hz": ("final_drive: the mode behind max Kv, at that speed (Hz)",
+                                 lambda: _six_dof()[2].frequency_hz),
+    "final_drive_peak_harmonic": ("final_drive: the mesh harmonic behind max Kv",
+                                  lambda: float(_six_dof()[2].harmonic)),
+    "final_drive_locked_peak_mode_hz": ("the same, tilts locked (Hz)",
+                                        lambda: _six_dof(True)[2].frequency_hz),
+    "final_drive_locked_max_kv": ("final_drive max Kv, tilts locked",
+                                  lambda: _six_dof(True)[1].kv_max),
+    "final_drive_bearing_kv_max": ("final_drive: largest bearing dynamic factor",
+                                   _six_dof_bearing_max),
+    "final_drive_locked_bearing_kv_max": ("the same, tilts locked",
+                                          lambda: _six_dof_bearing_max(True)),
+    "final_drive_delta_sigma_mrad": ("final_drive static shaft angle change (mrad)",
+                                     lambda: 1e3 * _six_dof()[1].static_misalignment[3]),
+    "final_drive_delta_e_um": ("final_drive static offset change (um)",
+                               lambda: 1e6 * _six_dof()[1].static_misalignment[0]),
+    "final_drive_locked_delta_e_um": ("the same, tilts locked (um)",
+                                      lambda: 1e6 * _six_dof(True)[1].static_misalignment[0]),
+    "final_drive_bearing_mode_hz": ("final_drive's lowest bearing mode (Hz)",
+                                    _lowest_bearing_mode_hz),
+    "final_drive_whirl_pct": ("final_drive: largest frequency change from rest to 12 000 rpm "
+                              "(gyroscopic, %)", _whirl_change_pct),
+}
+
 # name -> (what it is, how it is computed). Names are what the text's tags say.
 QUANTITIES: dict[str, tuple[str, Callable[[], float]]] = {
     "max_kv": ("max Kv of the main job's curve", lambda: _curve().max_kv),
@@ -175,6 +244,7 @@ QUANTITIES: dict[str, tuple[str, Callable[[], float]]] = {
                        lambda: _zetas()[_mesh_mode_index()]),
     "own_stiffness_variation": ("first-harmonic stiffness variation alpha of the tooth pairs",
                                 _own_variation),
+    **FINAL_DRIVE,
 }
 
 
@@ -205,7 +275,11 @@ def substitutions(places: dict[str, int] | None = None) -> dict[str, str]:
                "limit_pressure_angle_deg": 2, "eps_alpha": 3, "eps_beta": 3, "eps_gamma": 3,
                "dte_h1_um": 2, "own_stiffness_variation": 4, "campbell1_kn": 2,
                "campbell1_pct": 1,
-               **{f"mode{j}_zeta": 3 for j in range(1, 10)}, "mesh_mode_zeta": 3}
+               **{f"mode{j}_zeta": 3 for j in range(1, 10)}, "mesh_mode_zeta": 3,
+               "final_drive_max_kv": 4, "final_drive_locked_max_kv": 4,
+               "final_drive_bearing_kv_max": 3, "final_drive_locked_bearing_kv_max": 3,
+               "final_drive_delta_sigma_mrad": 3, "final_drive_delta_e_um": 1,
+               "final_drive_locked_delta_e_um": 1, "final_drive_whirl_pct": 1}
     default.update(places or {})
     out = {}
     for name in QUANTITIES:
