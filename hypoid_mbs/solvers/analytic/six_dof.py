@@ -266,6 +266,12 @@ def campbell_crossings(model: SixDofModel, harmonics: np.ndarray, gyroscopic: bo
     ok = np.isfinite(n)
     n, branch, rate = n[ok], branch[ok], rate[ok]
 
+    if not gyroscopic or not np.any(model.G1[np.ix_(model.free, model.free)]):
+        # no spin acts (switched off, or the tilts it acts on are locked): the poles stand
+        lam = lam0[branch]
+        zeta = -lam.real / np.abs(lam)
+        return n, zeta
+
     def branch_at(speeds: np.ndarray) -> np.ndarray:  # lambda of each crossing's branch
         return spinning_eigenvalues(model, speeds, gyroscopic)[np.arange(speeds.size), branch]
 
