@@ -52,3 +52,26 @@ def seed_modal(seed_model):
 def seed_raw():
     """The seed scenario as a mutable dict, for building bad inputs."""
     return tomllib.loads((REPO / "scenarios" / "seed.toml").read_text())
+
+
+@pytest.fixture(scope="session")
+def final_drive_recording(tmp_path_factory):
+    """The ``sixdof`` recording of final_drive on a coarse grid (the recording, not the
+    physics, is under test where it is used), and what it was written from: (path, scenario,
+    model, curve, the 10-DOF curve)."""
+    import numpy as np
+
+    from hypoid_mbs.model.six_dof_model import six_dof_model
+    from hypoid_mbs.outputs.recording.six_dof import COMMAND, write_six_dof
+    from hypoid_mbs.outputs.recording.target import RecordingTarget, recording_path
+    from hypoid_mbs.solvers.analytic.six_dof import six_dof_curve
+
+    s = hm.load_scenario("final_drive")
+    speeds = np.linspace(500.0, 12000.0, 120)
+    model = six_dof_model(s)
+    curve = six_dof_curve(s, speeds)
+    ten = hm.dynamic_load_factor(s, speeds, bearings=False)
+    folder = tmp_path_factory.mktemp("sixdof")
+    summary = write_six_dof(s, model, curve, ten, report="report text",
+                            target=RecordingTarget(directory=folder))
+    return recording_path(s.name, COMMAND, summary.detail, folder), s, model, curve, ten

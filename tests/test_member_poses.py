@@ -9,35 +9,17 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hypoid_mbs.model.six_dof_model import FGR, FGT, FPR, FPT, TG, TP, XG, XP, six_dof_model
+from hypoid_mbs.model.six_dof_model import FGR, FGT, FPR, FPT, TG, TP, XG, XP
 from hypoid_mbs.outputs.recording.member_poses import ROOT, force_entity, pose_scale
 from hypoid_mbs.outputs.recording.six_dof import (
-    COMMAND,
     CYCLE_FRAMES,
     arrow_scale_n_per_mm,
     cycle_frames,
-    write_six_dof,
 )
-from hypoid_mbs.outputs.recording.target import RecordingTarget, recording_path
-from hypoid_mbs.outputs.review import read_entities, review
-from hypoid_mbs.parameters.scenario import load_scenario
-from hypoid_mbs.solvers.analytic.kv_curve import dynamic_load_factor
-from hypoid_mbs.solvers.analytic.six_dof import RPM, excited_model, six_dof_curve
+from hypoid_mbs.outputs.review import read_entities, read_summary, review
+from hypoid_mbs.solvers.analytic.six_dof import RPM, excited_model
 
 DOFS = {"pinion": (XP, FPT, FPR), "gear": (XG, FGT, FGR)}
-
-
-@pytest.fixture(scope="module")
-def recorded(tmp_path_factory):
-    s = load_scenario("final_drive")
-    speeds = np.linspace(500.0, 12000.0, 120)
-    model = six_dof_model(s)
-    curve = six_dof_curve(s, speeds)
-    ten = dynamic_load_factor(s, speeds, bearings=False)
-    folder = tmp_path_factory.mktemp("poses")
-    summary = write_six_dof(s, model, curve, ten, report="report",
-                            target=RecordingTarget(directory=folder))
-    return recording_path(s.name, COMMAND, summary.detail, folder), s, model, curve, summary
 
 
 def _rows(path, entity, component):
@@ -45,12 +27,13 @@ def _rows(path, entity, component):
                     dtype=float)
 
 
-def test_logged_poses_are_the_displacements_times_the_scale(recorded):
+def test_logged_poses_are_the_displacements_times_the_scale(final_drive_recording):
     """At every frame the body's translation is k (x t + y r + z a) and its rotation vector
     k (phi_t t + phi_r r) of the member's DOFs (built here from the frame vectors, not from
     the model's scatter matrix); k is the one the labels and the summary state. rerun stores
     3D data as float32: 1e-6 of the largest value."""
-    path, _, model, curve, summary = recorded
+    path, _, model, curve, _ = final_drive_recording
+    summary = read_summary(path)
     _, moved, _ = cycle_frames(model, curve.cycle_at_kv_max)
     k = pose_scale(model, moved)
     assert any(f"displaced x{k:g}" in note for note in summary.notes)
@@ -72,13 +55,13 @@ def test_logged_poses_are_the_displacements_times_the_scale(recorded):
         assert label[f"{ROOT}/{member}/body/label"].values[-1] == [f"{member} displaced x{k:g}"]
 
 
-def test_the_cycle_is_the_steady_solution_at_the_kv_maximum(recorded):
+def test_the_cycle_is_the_steady_solution_at_the_kv_maximum(final_drive_recording):
     """X_h of the recorded cycle equals a plain direct solve of (K - w^2 M + i w (C + Omega
     G1)) X = F at its speed (1e-9, conditioning), and the mesh force rebuilt from the
     cycle's displacements and velocities, F_bar + k (h^T dX - e) + c (h^T X' - e'), peaks
     over 4096 phases at Kv_max F_bar (phase sampling error (pi/4096)^2 ~ 1e-6 of the
     dynamic part)."""
-    _, s, _, curve, _ = recorded
+    _, s, _, curve, _ = final_drive_recording
     cycle = curve.cycle_at_kv_max
     assert cycle.speed_rpm == curve.speed_at_kv_max
     model, exc = excited_model(s)
@@ -103,14 +86,14 @@ def test_the_cycle_is_the_steady_solution_at_the_kv_maximum(recorded):
                                      rel=0, abs=1e-5 * dynamic)
 
 
-def test_bearing_arrows_obey_newtons_second_law(recorded):
+def test_bearing_arrows_obey_newtons_second_law(final_drive_recording):
     """Per member at every frame: the bearings' loads on the housing (the recorded arrows
     times their stated scale) plus m times the centre of mass's acceleration equal the mesh
     force on the member, Fn(t) / F_bar times its static value (the static bearing loads'
     sum): the shafts carry torque only and the gyroscopic moments act on the tilts, so
     nothing else has a net force. Accelerations -(h w_m)^2 X_h from the cycle's phasors,
     Fn from the mesh law. float32 arrows: 1e-5 of F_bar."""
-    path, s, model, curve, _ = recorded
+    path, s, model, curve, _ = final_drive_recording
     cycle = curve.cycle_at_kv_max
     largest = max(np.linalg.norm(f[:3]) for f in curve.static_bearing_forces.values())
     n_per_m = arrow_scale_n_per_mm(model, largest) * 1e3
@@ -145,7 +128,7 @@ def test_bearing_arrows_obey_newtons_second_law(recorded):
         assert np.ptp(fn) > 0.1 * f_bar  # a dynamic cycle, not the static load
 
 
-def test_review_accepts_the_file(recorded):
-    path, s, _, curve, _ = recorded
+def test_review_accepts_the_file(final_drive_recording):
+    path, s, _, curve, _ = final_drive_recording
     back = review(path)
     assert back.scenario == s.name and back.kv_analytic == curve.kv_max

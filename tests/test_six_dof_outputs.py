@@ -10,16 +10,13 @@ import pytest
 from click.testing import CliRunner
 
 from hypoid_mbs.cli.main import main
-from hypoid_mbs.model.six_dof_model import frame_matrix, point_layout, six_dof_model
+from hypoid_mbs.model.six_dof_model import frame_matrix, point_layout
 from hypoid_mbs.outputs.recording.six_dof import (
     COMMAND,
     arrow_scale_n_per_mm,
-    write_six_dof,
 )
-from hypoid_mbs.outputs.recording.target import RecordingTarget, recording_path
 from hypoid_mbs.outputs.review import read_entities, review
 from hypoid_mbs.parameters.scenario import load_scenario
-from hypoid_mbs.solvers.analytic.kv_curve import dynamic_load_factor
 from hypoid_mbs.solvers.analytic.six_dof import six_dof_curve
 from hypoid_mbs.solvers.analytic.transmission_error import transmission_error
 
@@ -51,21 +48,6 @@ def test_tilts_locked_dte_equals_the_ten_dof_transmission_error():
         assert a6 == pytest.approx(a10, rel=1e-9)
         assert n6 == pytest.approx(n10, abs=1e-6)
         assert a6 >= 1e6 * np.abs(six.phasors[:, i]).max()
-
-
-@pytest.fixture(scope="module")
-def final_drive_recording(tmp_path_factory):
-    """The final_drive curve on a coarse grid (the recording, not the physics, is under test
-    here) written to a file, and what it was written from."""
-    s = load_scenario("final_drive")
-    speeds = np.linspace(500.0, 12000.0, 120)
-    model = six_dof_model(s)
-    curve = six_dof_curve(s, speeds)
-    ten = dynamic_load_factor(s, speeds, bearings=False)
-    folder = tmp_path_factory.mktemp("sixdof")
-    summary = write_six_dof(s, model, curve, ten, report="report text",
-                            target=RecordingTarget(directory=folder))
-    return recording_path(s.name, COMMAND, summary.detail, folder), s, model, curve, ten
 
 
 def test_recorded_series_are_the_result_arrays_bit_for_bit(final_drive_recording):
