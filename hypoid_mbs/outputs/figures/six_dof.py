@@ -10,16 +10,18 @@ import matplotlib
 matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 from hypoid_mbs.outputs.figures.footnote import place_footnote  # noqa: E402
 from hypoid_mbs.outputs.figures.kv_curve import save_figure  # noqa: E402
-from hypoid_mbs.outputs.reports.six_dof import MISALIGNMENT_ROWS  # noqa: E402
+from hypoid_mbs.outputs.reports.six_dof import MISALIGNMENT_ROWS, ten_dof_kv  # noqa: E402
 from hypoid_mbs.results.analytic import KvCurve  # noqa: E402
 from hypoid_mbs.results.six_dof import SixDofCurve  # noqa: E402
 
 
-def six_dof_figure(curve: SixDofCurve, ten: KvCurve | None = None, title: str = "",
+def six_dof_figure(curve: SixDofCurve, ten: KvCurve | np.ndarray | None = None,
+                   title: str = "",
                    note: str = "") -> Figure:
     """Kv (both models' peaks resolved between the speeds), the bearing factors (likewise)
     and the misalignment amplitudes (at the speeds given)."""
@@ -28,7 +30,7 @@ def six_dof_figure(curve: SixDofCurve, ten: KvCurve | None = None, title: str = 
     ax = axes[0]
     ax.plot(*curve.resolved()[:2], lw=1.3, label="14-DOF (six-DOF members on their bearings)")
     if ten is not None:
-        ax.plot(*ten.resolved()[:2], lw=1.0, ls="--", label="10-DOF model of the same file")
+        ax.plot(*ten_dof_kv(ten, n), lw=1.0, ls="--", label="10-DOF model of the same file")
     ax.set_ylabel("dynamic load factor Kv")
     ax.legend(fontsize=8)
     ax = axes[1]
@@ -58,6 +60,7 @@ def six_dof_figure(curve: SixDofCurve, ten: KvCurve | None = None, title: str = 
     return place_footnote(fig, note)
 
 
-def save_six_dof_plot(curve: SixDofCurve, path: str | Path, ten: KvCurve | None = None,
+def save_six_dof_plot(curve: SixDofCurve, path: str | Path,
+                      ten: KvCurve | np.ndarray | None = None,
                       title: str = "", note: str = "") -> Path:
     return save_figure(six_dof_figure(curve, ten, title, note), path)

@@ -25,6 +25,7 @@ from hypoid_mbs.outputs.recording.scene import MEMBERS, record_scene
 from hypoid_mbs.outputs.recording.stream import Recording, index_columns
 from hypoid_mbs.outputs.recording.summary import RunSummary, intervals
 from hypoid_mbs.outputs.recording.target import RecordingTarget, speed_detail
+from hypoid_mbs.outputs.reports.six_dof import ten_dof_kv
 from hypoid_mbs.parameters.scenario import Scenario
 from hypoid_mbs.results.analytic import KvCurve
 from hypoid_mbs.results.six_dof import SixDofCurve, SteadyCycle
@@ -180,17 +181,19 @@ def poses_markdown(scale: float, speed_rpm: float, scale_n_per_mm: float) -> str
         "their own axes (the transmission error) is not drawn."])
 
 
-def write_six_dof(s: Scenario, model: SixDofModel, curve: SixDofCurve, ten: KvCurve, *,
+def write_six_dof(s: Scenario, model: SixDofModel, curve: SixDofCurve,
+                  ten: KvCurve | np.ndarray, *,
                   report: str, peaks: Iterable[dict] = (),
                   target: RecordingTarget | None = None,
                   notes: Iterable[str] = ()) -> RunSummary:
     """Record the 14-DOF curve ``curve`` of ``model`` (scenario ``s``) beside ``ten``, the
     10-DOF model's Kv curve at the same speeds (both with their peaks resolved between the
-    speeds); ``report``: the command's printed 14-DOF report (a document); ``peaks``: the
-    attributed Kv peaks as dictionaries (speed_rpm, kv, harmonic, mode_label,
-    mode_frequency_hz). In 3D, besides the bearings and their static forces, the members at
-    their displaced poses over one mesh cycle at the speed of maximum Kv
-    (:func:`record_steady_poses`). Returns the summary stored in the file."""
+    speeds; or the 10-DOF Kv at the curve's speeds as an array); ``report``: the command's
+    printed 14-DOF report (a document); ``peaks``: the attributed Kv peaks as dictionaries
+    (speed_rpm, kv, harmonic, mode_label, mode_frequency_hz). In 3D, besides the bearings and
+    their static forces, the members at their displaced poses over one mesh cycle at the
+    speed of maximum Kv with each bearing's force (:func:`cycle_frames`,
+    :func:`~.member_poses.log_member_poses`). Returns the summary stored in the file."""
     n = np.asarray(curve.speeds_rpm, float)
     detail = speed_detail(n.min(), n.max())
     peak_forces = bearing_peak_forces(curve)
@@ -198,7 +201,7 @@ def write_six_dof(s: Scenario, model: SixDofModel, curve: SixDofCurve, ten: KvCu
                   default=0.0)
     scale = arrow_scale_n_per_mm(model, largest)
     n_all, kv_all, fn_min_all = curve.resolved()
-    n10, kv10, _ = ten.resolved()
+    n10, kv10 = ten_dof_kv(ten, n)
     cycle = curve.cycle_at_kv_max
     if cycle is not None:
         times, moved, forces = cycle_frames(model, cycle)

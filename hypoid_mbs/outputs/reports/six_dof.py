@@ -60,17 +60,29 @@ def whirl_report(f_rest: np.ndarray, f_top: np.ndarray, scores: np.ndarray, top_
     return "\n".join(lines)
 
 
-def curve_report(curve: SixDofCurve, ten: KvCurve | None = None) -> str:
+def ten_dof_kv(ten: KvCurve | np.ndarray, speeds: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(speeds, Kv) of the 10-DOF model shown beside a 14-DOF curve: a :class:`KvCurve`'s
+    resolved curve (peaks resolved between the speeds), or a plain Kv array at ``speeds``."""
+    if isinstance(ten, KvCurve):
+        n, kv, _ = ten.resolved()
+        return n, kv
+    return np.asarray(speeds, float), np.asarray(ten, float)
+
+
+def curve_report(curve: SixDofCurve, ten: KvCurve | np.ndarray | None = None) -> str:
     """Kv, each bearing's dynamic factor and the misalignment at the mesh over speed; the
-    maxima resolved between the speeds (for ``ten``, the 10-DOF curve, likewise)."""
+    maxima resolved between the speeds (for ``ten``, the 10-DOF curve, likewise if it is a
+    :class:`KvCurve`)."""
     n = curve.speeds_rpm
     gyro = "with" if curve.gyroscopic else "without"
     lines = [f"Kv (14-DOF, {gyro} gyroscopic moments; {n.size} speeds "
              f"{n[0]:.0f}-{n[-1]:.0f} rpm, peaks resolved between them): max "
              f"{curve.kv_max:.4f} at {curve.speed_at_kv_max:.0f} rpm"]
     if ten is not None:
-        lines.append(f"  10-DOF model of the same file, same speeds: max {ten.max_kv:.4f} at "
-                     f"{ten.speed_of_max_kv:.0f} rpm")
+        n10, kv10 = ten_dof_kv(ten, n)
+        i = int(np.argmax(kv10))
+        lines.append(f"  10-DOF model of the same file, same speeds: max {kv10[i]:.4f} at "
+                     f"{n10[i]:.0f} rpm")
     fn_min = float(np.min(curve.resolved()[2]))
     lines.append(f"  min Fn = {fn_min / 1e3:.3f} kN: " + (
         "the mesh stays loaded" if fn_min > 0 else
