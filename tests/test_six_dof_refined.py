@@ -153,3 +153,32 @@ def test_whirl_peaks_resolved_from_the_crossings():
         _check_resolved(nb, kb, curve.bearing_kv[name], band, dense.bearing_kv[name])
     still_band = six_dof_curve(s, band, gyroscopic=False, bearings=False)
     assert abs(band[np.argmax(still_band.kv)] - band[np.argmax(dense.kv)]) > 20.0
+
+
+def test_crossing_widths_are_the_half_power_widths_in_speed():
+    """The half-width zeta_jh n_jh / |1 - s| the refinement spaces its grid by equals the
+    half-power half-width of the branch's own modal term 1 / |i beta n - lambda_j(n)|^2
+    measured on 6001 speeds over +-6 widths (the exact speed-dependent pole, no
+    linearisation), for every first-order crossing in the range: to 5e-3, the measuring
+    grid's step being 2e-3 of the width. For the whirling tilt pair the plain damping ratio
+    of the pole at the crossing misses it by over 1 %: the 1 / |1 - s| is what the
+    speed-dependence adds."""
+    s = _gyroscopic_scenario()
+    model, exc = excited_model(s)
+    h = np.asarray(exc.harmonics, dtype=float)
+    n_c, zeta = campbell_crossings(model, h)
+    m = spinning_eigenvalues(model, [0.0]).shape[1]
+    assert n_c.size == h.size * m  # every branch and order (none overdamped here)
+    beta = 2 * np.pi / 60 * s.gear_set.teeth_pinion * h
+    plain_off = 0
+    for k in np.flatnonzero(n_c[:m] < 12000.0):  # order 1: the first m crossings
+        order, branch = divmod(int(k), m)
+        n = np.linspace(1 - 6 * zeta[k], 1 + 6 * zeta[k], 6001) * n_c[k]
+        lam = spinning_eigenvalues(model, n)[:, branch]
+        g = 1.0 / np.abs(1j * beta[order] * n - lam) ** 2
+        above = n[g >= g.max() / 2]
+        measured = (above[-1] - above[0]) / 2 / n_c[k]
+        assert measured == pytest.approx(zeta[k], rel=5e-3), k
+        lam_c = spinning_eigenvalues(model, [n_c[k]])[0, branch]
+        plain_off += abs(-lam_c.real / abs(lam_c) / measured - 1) > 0.01
+    assert plain_off >= 2  # the backward and the forward branch
