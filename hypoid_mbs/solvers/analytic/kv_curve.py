@@ -154,16 +154,24 @@ def resonance_grid(md, lo: float, hi: float) -> tuple[np.ndarray, np.ndarray]:
     applies at each of them (rpm)."""
     lam = md.modes.eigenvalues
     upper = lam.imag > 0  # one of each conjugate pair
-    raw = md.modes.damping_ratios[upper]
+    f = np.abs(lam[upper]) / (2 * np.pi)
+    n_res = 60.0 * f[None, :] / (np.asarray(md.harmonics)[:, None] * md.teeth_pinion)  # (H, j)
+    zeta = np.broadcast_to(md.modes.damping_ratios[upper], n_res.shape)
+    return resonance_windows(n_res.ravel(), zeta.ravel(), lo, hi)
+
+
+def resonance_windows(n_res: np.ndarray, zeta: np.ndarray, lo: float, hi: float
+                      ) -> tuple[np.ndarray, np.ndarray]:
+    """The grids of :func:`resonance_grid` around given resonance speeds ``n_res`` (rpm),
+    each of half-power half-width ``zeta`` n_res, inside [lo, hi]: speeds and the spacing at
+    each. (Separate so that a model whose modes move with speed can give its own n_res.)"""
     # An undamped mode (no damper acts on it: with a damped mesh, one the mesh does not move)
     # has no finite peak to resolve, and its exact resonance n_jh makes its modal term 0/0.
-    damped = raw > UNDAMPED
-    f = np.abs(lam[upper][damped]) / (2 * np.pi)
-    zeta = np.clip(raw[damped], 1e-4, 0.5)
-    # every (harmonic, mode) window at once, in the order of a loop over harmonics, then modes
-    n0 = (60.0 * f[None, :] / (np.asarray(md.harmonics, dtype=float)[:, None]
-                               * md.teeth_pinion)).ravel()
-    z = np.broadcast_to(zeta, (md.harmonics.size, zeta.size)).ravel()
+    damped = zeta > UNDAMPED
+    # every (harmonic, mode) window at once, in the order given (resonance_grid: a loop over
+    # harmonics, then modes)
+    n0 = np.asarray(n_res, dtype=float)[damped]
+    z = np.clip(np.asarray(zeta, dtype=float)[damped], 1e-4, 0.5)
     half = WINDOW * z * n0
     inside = ~((n0 + half < lo) | (n0 - half > hi))
     n0, z = n0[inside], z[inside]
@@ -211,7 +219,8 @@ def bearing_samples(md, n: np.ndarray, bearing_kv: dict[str, np.ndarray]
 
 
 def refined_samples(md, n: np.ndarray, values: np.ndarray,
-                    evaluate: Callable[[np.ndarray], np.ndarray], maxima: list[int]
+                    evaluate: Callable[[np.ndarray], np.ndarray], maxima: list[int],
+                    resonances: tuple[np.ndarray, np.ndarray] | None = None
                     ) -> tuple[np.ndarray, np.ndarray]:
     """A quantity of the steady response (columns of ``values``, its value at the user's
     speeds ``n``; ``evaluate(speeds)`` computes it elsewhere) at speeds that resolve the
@@ -220,10 +229,12 @@ def refined_samples(md, n: np.ndarray, values: np.ndarray,
     user's speeds. The same speeds for every column (so each column's maximum over ``n`` and
     them is resolved). Returns (speeds, values there), sorted, without the user's speeds.
     Every maximum a report prints (Kv, the DTE per harmonic, the bearing factors) is
-    refined so, whatever the user's grid."""
+    refined so, whatever the user's grid. ``resonances``: (n_res, zeta) to start from
+    instead of ``md``'s modes (:func:`resonance_windows`; ``md`` is then not read)."""
     q = values.shape[1]
     lo, hi = float(n[0]), float(n[-1])
-    coarse, step = resonance_grid(md, lo, hi)
+    coarse, step = (resonance_grid(md, lo, hi) if resonances is None
+                    else resonance_windows(*resonances, lo, hi))
     coarse, first = np.unique(coarse, return_index=True)
     step = step[first]
     if coarse.size == 0 or n.size < 2 and lo == hi:
