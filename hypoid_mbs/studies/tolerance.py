@@ -44,14 +44,22 @@ the grade (empirical; it knows only the pitch-line velocity and the grade).
 from __future__ import annotations
 
 import dataclasses
+import math
+from dataclasses import dataclass
 
 import numpy as np
 import scipy.fft as sp_fft
 from scipy.signal import find_peaks
 
 from hypoid_mbs.errors import HypoidInputError
+from hypoid_mbs.mesh.hunting_cycle import hunting_load_sharing, rotation_orders
 from hypoid_mbs.mesh.pitch_errors import within_tolerances
-from hypoid_mbs.mesh.tooth_pairs import contact_ratio, member_pitch_deviations, tooth_pair_mesh
+from hypoid_mbs.mesh.tooth_pairs import (
+    _tooth_position_errors,
+    contact_ratio,
+    member_pitch_deviations,
+    tooth_pair_mesh,
+)
 from hypoid_mbs.model.linear_model import linear_model
 from hypoid_mbs.parameters.scenario import Scenario
 from hypoid_mbs.results.studies import PERCENTILES, GradeKv, ToleranceStudy
@@ -59,6 +67,7 @@ from hypoid_mbs.solvers.analytic.kv_curve import check_speeds, dynamic_load_fact
 from hypoid_mbs.solvers.analytic.periodic_extrema import derivatives
 from hypoid_mbs.solvers.analytic.steady_state import mesh_dynamics, output_phasors
 from hypoid_mbs.solvers.empirical import ISO_EDITION, iso_10300_method_c
+from hypoid_mbs.studies.hunting_maximum import hunting_maximum
 
 DEFAULT_HARMONICS = 3  # LTE harmonics per mesh cycle (x the hunting cycles: sub-mesh orders)
 DEFAULT_SAMPLES = 16  # load-sharing samples per mesh cycle
@@ -67,6 +76,11 @@ NEWTON_STEPS = 4
 CHUNK_SAMPLES = 2**22  # samples (or complex entries) per chunk of a series' evaluation
 CANDIDATES = 2048  # crests refined together (the Newton steps loop over the orders)
 STACK_ROWS = 4096  # variant x speed rows whose phasors are held at once
+DRAW_CHUNK = 32  # draws whose load sharing over the hunting cycle is held at once
+# A draw's LTE coefficients off the rotation orders are FFT round-off where its pairs all
+# carry load (measured 5e-13 of sum |c_m| on the seed); above this share it is solved over
+# all orders. The dynamic force they would add is <= sum_discarded |c_m| max |G_m|.
+DISCARD_SHARE = 1e-10
 PITCH_SEED_RANGE = 2**31  # the scenario key pitch_error_seed takes [0, 2^31)
 PEAK_BAND = 0.002  # refined speeds kept within +-0.2 % of each error-free peak (its fine grid)
 PEAK_PROMINENCE = 0.01  # of the error-free curve's range: the peaks the report attributes
@@ -171,33 +185,112 @@ def mesh_gain(md, speeds_rpm: np.ndarray) -> np.ndarray:
     return np.concatenate(out)
 
 
+@dataclass(frozen=True)
+class _OrderSeries:
+    """An excitation on chosen orders (the interface mesh_dynamics reads)."""
+
+    coefficients: np.ndarray
+    harmonics: np.ndarray
+    mean_stiffness: float
+
+
 def grade_kv(scenario: Scenario, grade: int, seeds, speeds_rpm: np.ndarray,
              harmonics: int = DEFAULT_HARMONICS, samples: int = DEFAULT_SAMPLES
              ) -> tuple[np.ndarray, int]:
-    """Kv (variants, S) of the draws ``seeds`` of one grade, stacked: the model, its complex
-    modes and the mesh gain G once per gear set (per mean mesh stiffness of the draws: a draw
-    whose pairs separate changes it, and gets its own), each draw's load sharing over the
-    hunting cycle, then P = c G and the series maximum. Equals :func:`pitch_error_kv` per
-    draw to round-off."""
+    """Kv (variants, S) of the draws ``seeds`` of one grade, stacked; equals
+    :func:`pitch_error_kv` per draw to round-off.
+
+    The model, the error-free pairs' load sharing over the hunting cycle and, for the draws
+    whose engaged pairs all carry load, the complex modes and the mesh gain G at the rotation
+    orders only (:mod:`hypoid_mbs.mesh.hunting_cycle`) once per gear set; each draw is its
+    teeth's position errors, its deflection a weighted sum of them, P = c G and the maximum of
+    its pinion and gear parts (:func:`hypoid_mbs.studies.hunting_maximum.hunting_maximum`).
+    A draw with a separating pair, or whose discarded orders carry more than DISCARD_SHARE of
+    sum |c_m|, is solved over all orders (:func:`_all_orders_kv`)."""
     n = np.asarray(speeds_rpm, dtype=float)
+    seeds = list(seeds)
     kv = np.empty((len(seeds), n.size))
+    free_scenario = variant_scenario(scenario, grade, None, harmonics, samples)
+    model = linear_model(free_scenario)  # does not depend on the tooth-pair settings
+    z1, z2 = scenario.gear_set.teeth_pinion, scenario.gear_set.teeth_gear
+    cycles = math.lcm(z1, z2)
+    draws = [variant_scenario(scenario, grade, sd, harmonics, samples) for sd in seeds]
+    fast, c, k_mean = _rotation_order_draws(draws, free_scenario, model, cycles, harmonics,
+                                            samples)
+    slow = np.setdiff1d(np.arange(len(seeds)), fast)
+    if slow.size:
+        kv[slow] = _all_orders_kv([draws[i] for i in slow], model, n)
+    if fast.size:
+        kv[fast] = _rotation_order_kv(draws[fast[0]], c, k_mean, z1, z2, harmonics, n)
+    return kv, cycles
+
+
+def _rotation_order_draws(draws, free_scenario: Scenario, model, cycles: int, harmonics: int,
+                          samples: int) -> tuple[np.ndarray, np.ndarray, float]:
+    """The draws whose load sharing is linear (indices), their LTE coefficients at the
+    hunting cycle's orders 1..H L (rows) and the mean mesh stiffness they share."""
+    free = tooth_pair_mesh(free_scenario, model)
+    points = cycles * samples
+    phase = 2.0 * math.pi * cycles * np.arange(points) / points  # as tooth_pair_mesh samples
+    share = hunting_load_sharing(free.pair_set, phase, model.static_mesh_force)
+    k_mean = float(np.fft.rfft(share.stiffness)[0].real / points)
+    top = harmonics * cycles
+    kept = np.zeros(top, dtype=bool)
+    kept[np.concatenate(rotation_orders(free_scenario.gear_set.teeth_pinion,
+                                        free_scenario.gear_set.teeth_gear, top)) - 1] = True
+    fast, rows = [], []
+    for i in range(0, len(draws), DRAW_CHUNK):
+        errors = [_tooth_position_errors(sc, model.geometry, free.ratios)
+                  for sc in draws[i:i + DRAW_CHUNK]]
+        delta, loaded = share.deflection(np.array([e[0] for e in errors]),
+                                         np.array([e[1] for e in errors]))
+        c = 2.0 * (np.fft.rfft(delta, axis=1) / points)[:, 1:top + 1]  # as tooth_pairs._series
+        size = np.abs(c)
+        ok = loaded & (size[:, ~kept].sum(axis=1) <= DISCARD_SHARE * size.sum(axis=1))
+        fast.extend(np.flatnonzero(ok) + i)
+        rows.append(c[ok])
+    return np.asarray(fast, dtype=int), np.concatenate(rows), k_mean
+
+
+def _rotation_order_kv(sc: Scenario, c: np.ndarray, k_mean: float, z1: int, z2: int,
+                       harmonics: int, n: np.ndarray) -> np.ndarray:
+    """Kv (draws, S) of the draws with LTE coefficients c (draws, H L) kept at the rotation
+    orders: G once at those orders, then the hunting maximum of each draw's P = c G."""
+    cycles = math.lcm(z1, z2)
+    pinion, gear = rotation_orders(z1, z2, harmonics * cycles)
+    orders = np.concatenate([pinion, gear])
+    md = mesh_dynamics(sc, _OrderSeries(c[0, orders - 1], orders, k_mean))
+    gain = mesh_gain(md, n / cycles)  # (S, orders)
+    ka, kb = pinion // (cycles // z1), gear // (cycles // z2)  # orders of each part's period
+    out = np.empty((len(c), n.size))
+    per = max(1, STACK_ROWS // n.size)
+    for j in range(0, len(c), per):
+        P = (c[j:j + per, None, orders - 1] * gain[None]).reshape(-1, orders.size)
+        A = np.zeros((P.shape[0], harmonics * z1), dtype=complex)
+        B = np.zeros((P.shape[0], harmonics * z2), dtype=complex)
+        A[:, ka - 1], B[:, kb - 1] = P[:, :pinion.size], P[:, pinion.size:]
+        top = hunting_maximum(A, B, z1, z2).reshape(-1, n.size)
+        out[j:j + per] = 1.0 + top / md.model.static_mesh_force
+    return out
+
+
+def _all_orders_kv(draws, model, n: np.ndarray) -> np.ndarray:
+    """Kv (draws, S) over all orders of the hunting cycle, each draw's load sharing exact
+    (tooth_pair_mesh); the complex modes and G once per mean mesh stiffness (a draw whose
+    pairs separate changes it, and gets its own)."""
+    kv = np.empty((len(draws), n.size))
     gains: dict[float, tuple] = {}
     groups: dict[float, list] = {}
-    cycles = 1
-    # the linear model does not depend on the tooth-pair settings: one for every draw
-    model = linear_model(variant_scenario(scenario, grade, None, harmonics, samples))
-    for i, sd in enumerate(seeds):
-        sc = variant_scenario(scenario, grade, sd, harmonics, samples)
+    for i, sc in enumerate(draws):
         mesh = tooth_pair_mesh(sc, model)
-        cycles = mesh.cycles
         lte = mesh.lte_series
-        if cycles == 1:
+        if mesh.cycles == 1:
             kv[i] = dynamic_load_factor(sc, n, excitation=lte, bearings=False).kv
             continue
         key = float(lte.mean_stiffness)
         if key not in gains:
             md = mesh_dynamics(sc, lte)
-            gains[key] = (md, mesh_gain(md, n / cycles))
+            gains[key] = (md, mesh_gain(md, n / mesh.cycles))
         groups.setdefault(key, []).append((i, np.asarray(lte.coefficients)))
     for key, members in groups.items():
         md, gain = gains[key]
@@ -207,7 +300,7 @@ def grade_kv(scenario: Scenario, grade: int, seeds, speeds_rpm: np.ndarray,
             P = np.concatenate([c[None, :] * gain for _, c in part])
             top = series_maximum(P, md.harmonics).reshape(len(part), n.size)
             kv[[i for i, _ in part]] = 1.0 + top / md.model.static_mesh_force
-    return kv, cycles
+    return kv
 
 
 def resolving_speeds(error_free: Scenario, speeds_rpm: np.ndarray) -> np.ndarray:

@@ -1,0 +1,132 @@
+"""Maximum over the hunting-tooth cycle of a series that lives on the rotation orders.
+
+f(x) = Re sum_m P_m e^{2 pi i m x / L} over x in [0, L) mesh cycles, with P_m nonzero only at
+the rotation orders of :func:`hypoid_mbs.mesh.hunting_cycle.rotation_orders` (the dynamic mesh
+force of a draw whose engaged pairs all carry load), is the sum of a pinion part a(x) of period
+z1 mesh cycles (the multiples of L/z1) and a gear part b(x) of period z2 (the multiples of
+L/z2):
+
+    f(x) = a(x mod z1) + b(x mod z2).
+
+Sampled T times per mesh cycle, a needs z1 T samples and b z2 T (two small inverse real FFTs,
+exact: the same trigonometric sums) where f over the whole cycle needs L T; sample n of f is
+a[n mod z1 T] + b[n mod z2 T]. The best sample is then found without forming all L T of them:
+at the phase k in the mesh cycle, max_q f(q + k/T) <= max_i a(i + k/T) + max_j b(j + k/T)
+(U_k), so only the phases k whose U_k reaches the best sample found so far less the grid's
+error bound are expanded over the L mesh cycles. As in
+:func:`hypoid_mbs.studies.tolerance.series_maximum`, every sampled crest within the error
+bound 1/2 (pi / (L T))^2 sum m^2 |P_m| of the best sample may hold the maximum and is refined
+by Newton steps on f' = 0 (f, f', f'' of each part from its own few orders), so the result is
+the same maximum to round-off.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import scipy.fft as sp_fft
+
+from hypoid_mbs.solvers.analytic.periodic_extrema import derivatives
+
+SAMPLES_PER_CYCLE = 48  # T: > 2 x the harmonics per mesh cycle (each part's Nyquist)
+NEWTON_STEPS = 3  # from the parabola vertex, O(spacing^3) off: quadratic convergence
+STEP_TOLERANCE = 1e-9  # mesh cycles
+CHUNK_ROWS = 512  # series whose samples are held at once
+CANDIDATES = 4096  # crests refined together
+
+
+def _samples(P: np.ndarray, period: int, t: int) -> np.ndarray:
+    """Re sum_k P_k e^{2 pi i k x / period} (orders k = 1..K) on x = n / t, n < period t."""
+    n = period * t
+    spec = np.zeros((P.shape[0], n // 2 + 1), dtype=complex)
+    spec[:, 1:P.shape[1] + 1] = P * (0.5 * n)
+    return sp_fft.irfft(spec, n=n, axis=1)
+
+
+def hunting_maximum(A: np.ndarray, B: np.ndarray, teeth_pinion: int, teeth_gear: int,
+                    samples_per_cycle: int = SAMPLES_PER_CYCLE) -> np.ndarray:
+    """max over x of a(x mod z1) + b(x mod z2) for each row (module docstring).
+
+    ``A`` (S, Ka): a's phasors at orders k = 1..Ka of its period z1 (hunting order
+    k L/z1); ``B`` (S, Kb): b's at orders 1..Kb of its period z2 (hunting order k L/z2; zero
+    where that order is one of a's)."""
+    z1, z2, t = int(teeth_pinion), int(teeth_gear), int(samples_per_cycle)
+    cycles = math.lcm(z1, z2)
+    if 2 * max(A.shape[1] / z1, B.shape[1] / z2) >= t:
+        raise ValueError("samples_per_cycle must exceed twice the harmonics per mesh cycle")
+    s = A.shape[0]
+    spacing = 1.0 / t  # in x (mesh cycles)
+    wa = 2 * np.pi * np.arange(1, A.shape[1] + 1) / z1  # d/dx of each part's orders
+    wb = 2 * np.pi * np.arange(1, B.shape[1] + 1) / z2
+    # sample error bound 1/2 max|f''| (spacing/2)^2, and the parabola's: max|f'''| spacing^3
+    # / (9 sqrt 3) (Lagrange remainder of the quadratic through a crest and its neighbours)
+    quadratic = 0.125 * spacing**2 * (np.abs(A) @ wa**2 + np.abs(B) @ wb**2)
+    cubic = spacing**3 / (9.0 * np.sqrt(3.0)) * (np.abs(A) @ wa**3 + np.abs(B) @ wb**3)
+    q = np.arange(cycles)
+    qa, qb = (q % z1) * t, (q % z2) * t  # each mesh cycle's first sample in a and in b
+    total = cycles * t
+    best = np.empty(s)
+    rows, points, values = [], [], []
+    for i in range(0, s, CHUNK_ROWS):
+        a, b = _samples(A[i:i + CHUNK_ROWS], z1, t), _samples(B[i:i + CHUNK_ROWS], z2, t)
+        m = a.shape[0]
+        bound = quadratic[i:i + m]
+        upper = a.reshape(m, z1, t).max(axis=1) + b.reshape(m, z2, t).max(axis=1)  # U_k
+        r = np.arange(m)
+        k0 = np.argmax(upper, axis=1)
+        first = (a[r[:, None], qa + k0[:, None]] + b[r[:, None], qb + k0[:, None]]).max(axis=1)
+        # the phases k that can hold a sample within the bound of the best one
+        pr, pk = np.nonzero(upper >= (first - bound)[:, None])
+        f = a[pr[:, None], qa + pk[:, None]] + b[pr[:, None], qb + pk[:, None]]  # (pairs, L)
+        top = first.copy()
+        np.maximum.at(top, pr, f.max(axis=1))
+        best[i:i + m] = top
+        hit, cq = np.nonzero(f >= (top - bound)[pr][:, None])
+        cr, n = pr[hit], cq * t + pk[hit]  # candidate rows and sample indices n < L t
+        here = f[hit, cq]
+        prev, nxt = ((a[cr, (n + d) % total % (z1 * t)] + b[cr, (n + d) % total % (z2 * t)])
+                     for d in (-1, 1))
+        crest = (here >= prev) & (here >= nxt)
+        cr, n, here, prev, nxt = cr[crest], n[crest], here[crest], prev[crest], nxt[crest]
+        # the parabola's vertex and the bound on f above it in the crest's cell
+        curvature = prev - 2.0 * here + nxt
+        concave = curvature < 0.0
+        shift = np.where(concave, 0.5 * (prev - nxt) / np.where(concave, curvature, -1.0), 0.0)
+        vertex = here + 0.25 * (nxt - prev) * shift
+        keep = vertex + cubic[cr + i] >= top[cr]
+        rows.append(cr[keep] + i)
+        points.append((n[keep] + np.clip(shift[keep], -0.5, 0.5)) * spacing)
+        values.append(here[keep])
+    rows, x, values = np.concatenate(rows), np.concatenate(points), np.concatenate(values)
+    for k in range(0, rows.size, CANDIDATES):
+        sl = slice(k, k + CANDIDATES)
+        values[sl] = _ascend(A[rows[sl]], B[rows[sl]], z1, z2, x[sl], values[sl], spacing)
+    np.maximum.at(best, rows, values)
+    return best
+
+
+def _ascend(A: np.ndarray, B: np.ndarray, z1: int, z2: int, x: np.ndarray, value: np.ndarray,
+            spacing: float) -> np.ndarray:
+    """The highest value met by at most NEWTON_STEPS Newton steps on f'(x) = 0 from each
+    start x (mesh cycles; steps clipped to a sample spacing). A start whose step falls below
+    STEP_TOLERANCE has converged (its value then misses the crest by < 1/2 |f''| step^2,
+    round-off) and is not evaluated again."""
+    ka, kb = np.arange(1, A.shape[1] + 1), np.arange(1, B.shape[1] + 1)
+    wa, wb = 2 * np.pi / z1, 2 * np.pi / z2
+    x, value = x.astype(float), value.astype(float)
+    active = np.arange(x.size)
+    for step_no in range(NEWTON_STEPS + 1):
+        a0, a1, a2 = derivatives(A[active], ka, wa * x[active])
+        b0, b1, b2 = derivatives(B[active], kb, wb * x[active])
+        g0, g1, g2 = a0 + b0, wa * a1 + wb * b1, wa**2 * a2 + wb**2 * b2
+        value[active] = np.maximum(value[active], g0)
+        if step_no == NEWTON_STEPS:
+            break
+        step = np.clip(np.where(g2 < 0, -g1 / np.where(g2 < 0, g2, -1.0), 0.0),
+                       -spacing, spacing)
+        x[active] += step
+        active = active[np.abs(step) >= STEP_TOLERANCE]
+        if active.size == 0:
+            break
+    return value
