@@ -1,6 +1,7 @@
-"""Benchmark: tolerance Monte Carlo draws per second, stacked against the per-variant path.
+"""Benchmark: tolerance Monte Carlo draws per CPU second, stacked against the per-variant path.
 
-    python benchmarks/bench_tolerance.py [--variants 8] [--points 900] [--grade 6]
+    python benchmarks/bench_tolerance.py [--variants 40] [--reference 3] [--points 900]
+                                         [--grade 6]
 
 One gear set (the seed), ``--variants`` pitch-deviation draws of one grade, on the user's
 ``--points`` speeds from 500 to 6000 rpm plus the speeds that resolve the error-free mesh's
@@ -8,14 +9,18 @@ resonance peaks (about 1000 in all by default), over the hunting cycle (451 mesh
 1353 orders with 3 harmonics):
 
 1. per-variant path (:func:`hypoid_mbs.studies.tolerance.pitch_error_kv`, what a study with
-   ``[tolerance]`` runs per variant): mesh, model, complex modes, phasors and maximum for
-   every draw;
+   ``[tolerance]`` runs per variant): exact load sharing, model, complex modes, phasors at
+   all 1353 orders and the maximum from one FFT over the cycle, for each of the first
+   ``--reference`` draws (it costs about a second each);
 2. stacked path (:func:`hypoid_mbs.studies.tolerance.grade_kv`, what
-   ``tolerance_monte_carlo`` runs): model, modes and the mesh gain G once, then each draw's
-   load sharing, P = c G and the maxima of all draws' series together.
+   ``tolerance_monte_carlo`` runs): model, modes and the mesh gain G at the 153 rotation
+   orders once, every draw's load sharing as one weighted sum over phases and draws, P = c G,
+   and the maximum from the pinion and gear parts' samples (all ``--variants`` draws; the
+   gear set's one-off work is in its time).
 
-Rates are per CPU second of this process (they hold on a loaded machine), wall-clock beside
-them; the two paths' Kv are compared (they must agree to round-off). BLAS single-threaded.
+Rates are per CPU second of this process (they hold on a loaded machine; the load average
+is printed), wall-clock beside them; the two paths' Kv of the common draws are compared
+(they must agree to round-off). BLAS single-threaded.
 """
 
 from __future__ import annotations
@@ -51,7 +56,8 @@ def timed(run):
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--variants", type=int, default=8)
+    ap.add_argument("--variants", type=int, default=40)
+    ap.add_argument("--reference", type=int, default=3)
     ap.add_argument("--points", type=int, default=900)
     ap.add_argument("--grade", type=int, default=6)
     args = ap.parse_args()
@@ -59,19 +65,22 @@ def main() -> None:
     n = resolving_speeds(variant_scenario(s, args.grade, None, 3, 16),
                          speed_range(500.0, 6000.0, args.points))
     seeds = variant_seeds(1, args.variants)
+    ref = seeds[:min(args.reference, len(seeds))]
     print(f"seed, grade {args.grade}: {args.variants} draws on {n.size} speeds "
           f"({args.points} + {n.size - args.points} around the resonance peaks); "
-          f"load average {os.getloadavg()[0]:.1f}")
+          f"load average {os.getloadavg()[0]:.1f} (2 cores)")
     per, cpu_per, wall_per = timed(lambda: np.array([
-        pitch_error_kv(variant_scenario(s, args.grade, sd, 3, 16), n)[0] for sd in seeds]))
+        pitch_error_kv(variant_scenario(s, args.grade, sd, 3, 16), n)[0] for sd in ref]))
     (stacked, _), cpu_st, wall_st = timed(lambda: grade_kv(s, args.grade, seeds, n))
-    diff = float(np.max(np.abs(stacked - per) / (per - 1.0)))
-    for name, cpu, wall in (("per-variant", cpu_per, wall_per), ("stacked", cpu_st, wall_st)):
-        print(f"  {name:>11}: {args.variants / cpu:7.2f} variants per CPU second "
-              f"({args.variants / wall:.2f} per wall second)")
-    print(f"  ratio stacked / per-variant: {cpu_per / cpu_st:.2f} (CPU time, same run); "
+    diff = float(np.max(np.abs(stacked[:len(ref)] - per) / (per - 1.0)))
+    rate_per, rate_st = len(ref) / cpu_per, len(seeds) / cpu_st
+    for name, count, cpu, wall in (("per-variant", len(ref), cpu_per, wall_per),
+                                   ("stacked", len(seeds), cpu_st, wall_st)):
+        print(f"  {name:>11}: {count:3d} draws, {count / cpu:7.2f} variants per CPU second "
+              f"({count / wall:.2f} per wall second)")
+    print(f"  ratio stacked / per-variant: {rate_st / rate_per:.1f} (per CPU second, same run); "
           f"target {TARGET:g} variants per second per core: "
-          f"{'met' if args.variants / cpu_st >= TARGET else 'not met'}")
+          f"{'met' if rate_st >= TARGET else 'not met'}")
     print(f"  largest difference of Kv - 1 between the paths: {diff:.1e} (relative)")
 
 

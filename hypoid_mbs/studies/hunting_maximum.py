@@ -12,8 +12,9 @@ Sampled T times per mesh cycle, a needs z1 T samples and b z2 T (two small inver
 exact: the same trigonometric sums) where f over the whole cycle needs L T; sample n of f is
 a[n mod z1 T] + b[n mod z2 T]. The best sample is then found without forming all L T of them:
 at the phase k in the mesh cycle, max_q f(q + k/T) <= max_i a(i + k/T) + max_j b(j + k/T)
-(U_k), so only the phases k whose U_k reaches the best sample found so far less the grid's
-error bound are expanded over the L mesh cycles. As in
+(U_k), with equality for coprime tooth counts (by the Chinese remainder theorem mesh cycle q
+takes every pair (q mod z1, q mod z2) once), so only the phases k whose U_k reaches the best
+sample less the grid's error bound are expanded over the L mesh cycles. As in
 :func:`hypoid_mbs.studies.tolerance.series_maximum`, every sampled crest within the error
 bound 1/2 (pi / (L T))^2 sum m^2 |P_m| of the best sample may hold the maximum and is refined
 by Newton steps on f' = 0 (f, f', f'' of each part from its own few orders), so the result is
@@ -66,6 +67,7 @@ def hunting_maximum(A: np.ndarray, B: np.ndarray, teeth_pinion: int, teeth_gear:
     q = np.arange(cycles)
     qa, qb = (q % z1) * t, (q % z2) * t  # each mesh cycle's first sample in a and in b
     total = cycles * t
+    coprime = math.gcd(z1, z2) == 1
     best = np.empty(s)
     rows, points, values = [], [], []
     for i in range(0, s, CHUNK_ROWS):
@@ -73,9 +75,12 @@ def hunting_maximum(A: np.ndarray, B: np.ndarray, teeth_pinion: int, teeth_gear:
         m = a.shape[0]
         bound = quadratic[i:i + m]
         upper = a.reshape(m, z1, t).max(axis=1) + b.reshape(m, z2, t).max(axis=1)  # U_k
-        r = np.arange(m)
-        k0 = np.argmax(upper, axis=1)
-        first = (a[r[:, None], qa + k0[:, None]] + b[r[:, None], qb + k0[:, None]]).max(axis=1)
+        if coprime:  # every (i, j) meets in one mesh cycle (CRT): max_q f at k is U_k
+            first = upper.max(axis=1)
+        else:
+            r, k0 = np.arange(m), np.argmax(upper, axis=1)
+            first = (a[r[:, None], qa + k0[:, None]]
+                     + b[r[:, None], qb + k0[:, None]]).max(axis=1)
         # the phases k that can hold a sample within the bound of the best one
         pr, pk = np.nonzero(upper >= (first - bound)[:, None])
         f = a[pr[:, None], qa + pk[:, None]] + b[pr[:, None], qb + pk[:, None]]  # (pairs, L)
