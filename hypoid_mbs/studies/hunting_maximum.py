@@ -41,8 +41,8 @@ def _samples(P: np.ndarray, period: int, t: int) -> np.ndarray:
     """Re sum_k P_k e^{2 pi i k x / period} (orders k = 1..K) on x = n / t, n < period t."""
     n = period * t
     spec = np.zeros((P.shape[0], n // 2 + 1), dtype=complex)
-    spec[:, 1:P.shape[1] + 1] = P * (0.5 * n)
-    return sp_fft.irfft(spec, n=n, axis=1)
+    np.multiply(P, 0.5 * n, out=spec[:, 1:P.shape[1] + 1])
+    return sp_fft.irfft(spec, n=n, axis=1, overwrite_x=True)
 
 
 def hunting_maximum(A: np.ndarray, B: np.ndarray, teeth_pinion: int, teeth_gear: int,

@@ -29,13 +29,23 @@ resonances, then a grid FINE times finer around each local maximum), kept within
 +-PEAK_BAND of each peak of the error-free curve standing out by 1 % of its range; every
 draw is evaluated there. The sub-mesh resonances a draw adds are resolved to that grid.
 
-Kv over a hunting cycle has M = H x cycles orders (~1400 for the seed with H = 3), and the
-general extrema routine samples N = 16 M phases through an (orders x phases) basis: ~7 s per
-variant. Here the N samples of every speed come from one inverse FFT of the zero-padded
-phasors instead (exact: the same trigonometric sum), and every sampled crest within the grid
-error bound 1/2 (pi/N)^2 sum h^2 |P_h| of the best sample (any of them may hold the maximum)
-is refined by Newton steps on f' = 0, as in
+Kv over a hunting cycle has M = H x cycles orders (1353 for the seed with H = 3). The
+per-variant path (:func:`pitch_error_kv`, what a study with ``[tolerance]`` runs per variant)
+builds every draw's mesh, modes and phasors at all M orders and takes the maximum from one
+inverse FFT of the zero-padded phasors at N = 16 M phases (exact: the same trigonometric
+sum); every sampled crest within the grid error bound 1/2 (pi/N)^2 sum h^2 |P_h| of the best
+sample (any of them may hold the maximum) is refined by Newton steps on f' = 0, as in
 :mod:`hypoid_mbs.solvers.analytic.periodic_extrema`.
+
+The stacked path (:func:`grade_kv`, what :func:`tolerance_monte_carlo` runs) gives the same
+Kv to round-off at ~25 times the rate: where a draw's engaged pairs all carry load, its
+deflection is a weighted sum of its teeth's position errors, and only the rotation orders (153
+of the seed's 1353) carry energy (:mod:`hypoid_mbs.mesh.hunting_cycle`; criterion: the
+coefficients off them below DISCARD_SHARE of sum |c_m|, else the draw is solved over all
+orders). The model, the complex modes and the mesh gain G at those orders are built once per
+gear set, every draw's load sharing is one weighted sum over phases and draws, P = c G, and
+the maximum comes from the pinion and gear parts' samples
+(:mod:`hypoid_mbs.studies.hunting_maximum`).
 
 Percentiles P50, P95, P99 of Kv at every speed are set against ISO 10300-1:2023 Method C of
 the grade (empirical; it knows only the pitch-line velocity and the grade).
@@ -261,14 +271,18 @@ def _rotation_order_kv(sc: Scenario, c: np.ndarray, k_mean: float, z1: int, z2: 
     orders = np.concatenate([pinion, gear])
     md = mesh_dynamics(sc, _OrderSeries(c[0, orders - 1], orders, k_mean))
     gain = mesh_gain(md, n / cycles)  # (S, orders)
-    ka, kb = pinion // (cycles // z1), gear // (cycles // z2)  # orders of each part's period
+    # each part's phasors at its own orders 1..K of its period (z1 or z2 mesh cycles): the
+    # pinion's are every multiple of L/z1, the gear's every multiple of L/z2 but the pinion's
+    gain_a = gain[:, :pinion.size]
+    gain_b = np.zeros((n.size, harmonics * z2), dtype=complex)
+    gain_b[:, gear // (cycles // z2) - 1] = gain[:, pinion.size:]
+    c_a = c[:, pinion - 1]
+    c_b = c[:, np.arange(1, harmonics * z2 + 1) * (cycles // z2) - 1]
     out = np.empty((len(c), n.size))
     per = max(1, STACK_ROWS // n.size)
     for j in range(0, len(c), per):
-        P = (c[j:j + per, None, orders - 1] * gain[None]).reshape(-1, orders.size)
-        A = np.zeros((P.shape[0], harmonics * z1), dtype=complex)
-        B = np.zeros((P.shape[0], harmonics * z2), dtype=complex)
-        A[:, ka - 1], B[:, kb - 1] = P[:, :pinion.size], P[:, pinion.size:]
+        A = (c_a[j:j + per, None, :] * gain_a[None]).reshape(-1, gain_a.shape[1])
+        B = (c_b[j:j + per, None, :] * gain_b[None]).reshape(-1, gain_b.shape[1])
         top = hunting_maximum(A, B, z1, z2).reshape(-1, n.size)
         out[j:j + per] = 1.0 + top / md.model.static_mesh_force
     return out
