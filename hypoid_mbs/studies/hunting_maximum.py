@@ -14,7 +14,8 @@ a[n mod z1 T] + b[n mod z2 T]. The best sample is then found without forming all
 at the phase k in the mesh cycle, max_q f(q + k/T) <= max_i a(i + k/T) + max_j b(j + k/T)
 (U_k), with equality for coprime tooth counts (by the Chinese remainder theorem mesh cycle q
 takes every pair (q mod z1, q mod z2) once), so only the phases k whose U_k reaches the best
-sample less the grid's error bound are expanded over the L mesh cycles. As in
+sample less the grid's error bound are looked at, and there only the pairs of pinion and gear
+samples that can reach it. As in
 :func:`hypoid_mbs.studies.tolerance.series_maximum`, every sampled crest within the error
 bound 1/2 (pi / (L T))^2 sum m^2 |P_m| of the best sample may hold the maximum and is refined
 by Newton steps on f' = 0 (f, f', f'' of each part from its own few orders), so the result is
@@ -68,6 +69,10 @@ def hunting_maximum(A: np.ndarray, B: np.ndarray, teeth_pinion: int, teeth_gear:
     qa, qb = (q % z1) * t, (q % z2) * t  # each mesh cycle's first sample in a and in b
     total = cycles * t
     coprime = math.gcd(z1, z2) == 1
+    crt = np.zeros((z1, z2), dtype=np.int64)
+    crt[q % z1, q % z2] = q  # the mesh cycle where pinion cycle i meets gear cycle j
+    meets = np.zeros((z1, z2), dtype=bool)
+    meets[q % z1, q % z2] = True  # all pairs when z1, z2 are coprime
     best = np.empty(s)
     rows, points, values = [], [], []
     for i in range(0, s, CHUNK_ROWS):
@@ -81,15 +86,23 @@ def hunting_maximum(A: np.ndarray, B: np.ndarray, teeth_pinion: int, teeth_gear:
             r, k0 = np.arange(m), np.argmax(upper, axis=1)
             first = (a[r[:, None], qa + k0[:, None]]
                      + b[r[:, None], qb + k0[:, None]]).max(axis=1)
-        # the phases k that can hold a sample within the bound of the best one
+        # the phases k that can hold a sample within the bound of the best one, and at each
+        # the pinion samples i and gear samples j that can (a_i + max b or max a + b_j reach
+        # it): only their pairs (i, j), mesh cycle crt[i, j], are added up
         pr, pk = np.nonzero(upper >= (first - bound)[:, None])
-        f = a[pr[:, None], qa + pk[:, None]] + b[pr[:, None], qb + pk[:, None]]  # (pairs, L)
+        col_a = a.reshape(m, z1, t)[pr, :, pk]  # (pairs, z1)
+        col_b = b.reshape(m, z2, t)[pr, :, pk]  # (pairs, z2)
+        low = (first - bound)[pr]
+        near = ((col_a >= (low - col_b.max(axis=1))[:, None])[:, :, None]
+                & (col_b >= (low - col_a.max(axis=1))[:, None])[:, None, :] & meets)
+        hp, hi, hj = np.nonzero(near)
+        here = col_a[hp, hi] + col_b[hp, hj]
         top = first.copy()
-        np.maximum.at(top, pr, f.max(axis=1))
+        np.maximum.at(top, pr[hp], here)
         best[i:i + m] = top
-        hit, cq = np.nonzero(f >= (top - bound)[pr][:, None])
-        cr, n = pr[hit], cq * t + pk[hit]  # candidate rows and sample indices n < L t
-        here = f[hit, cq]
+        hit = here >= (top - bound)[pr[hp]]
+        cr, here = pr[hp[hit]], here[hit]
+        n = crt[hi[hit], hj[hit]] * t + pk[hp[hit]]  # sample indices n < L t
         prev, nxt = ((a[cr, (n + d) % total % (z1 * t)] + b[cr, (n + d) % total % (z2 * t)])
                      for d in (-1, 1))
         crest = (here >= prev) & (here >= nxt)
