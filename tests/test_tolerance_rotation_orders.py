@@ -77,20 +77,22 @@ def test_a_separating_pair_is_flagged():
     assert flagged >= 1
 
 
-def test_hunting_maximum_equals_the_full_series_maximum():
-    """Random pinion and gear parts (33 and 123 orders of periods 11 and 41, with the mesh
-    orders' energy on top as in a draw) placed at their hunting orders 1..1353: the maximum
+@pytest.mark.parametrize("z1, z2", [(11, 41), (10, 15)])
+def test_hunting_maximum_equals_the_full_series_maximum(z1, z2):
+    """Random pinion and gear parts (3 z1 and 3 z2 orders of periods z1 and z2, with the
+    mesh orders' energy on top as in a draw) placed at their hunting orders: the maximum
     from the two parts' samples against series_maximum of the full series (one FFT over the
     whole cycle, itself checked against a dense grid in test_tolerance), to round-off of the
-    sums (1e-12 of sum |P_m|); and never below a dense 16-per-order grid's best sample."""
+    sums (1e-12 of sum |P_m|); and never below a dense 16-per-order grid's best sample.
+    10/15 teeth (gcd 5) leave pairs of pinion and gear cycles that never meet."""
     rng = np.random.default_rng(7)
-    z1, z2, h = 11, 41, 3
-    cycles = math.lcm(z1, z2)
+    h = 3
+    cycles, g = math.lcm(z1, z2), math.gcd(z1, z2)
     rows = 6
     A = (rng.normal(size=(rows, h * z1)) + 1j * rng.normal(size=(rows, h * z1))) * 0.2
-    A[:, z1 - 1::z1] *= 20.0  # the mesh orders (k = 11, 22, 33 of the pinion part)
+    A[:, z1 - 1::z1] *= 20.0  # the mesh orders (k = z1, 2 z1, 3 z1 of the pinion part)
     B = (rng.normal(size=(rows, h * z2)) + 1j * rng.normal(size=(rows, h * z2))) * 0.1
-    B[:, z2 - 1::z2] = 0.0  # the mesh orders belong to the pinion part
+    B[:, z2 // g - 1::z2 // g] = 0.0  # orders shared with the pinion part belong to it
     full = np.zeros((rows, h * cycles), dtype=complex)
     full[:, np.arange(1, h * z1 + 1) * (cycles // z1) - 1] += A
     full[:, np.arange(1, h * z2 + 1) * (cycles // z2) - 1] += B
