@@ -38,12 +38,13 @@ CHUNK_ROWS = 512  # series whose samples are held at once
 CANDIDATES = 4096  # crests refined together
 
 
-def _samples(P: np.ndarray, period: int, t: int) -> np.ndarray:
-    """Re sum_k P_k e^{2 pi i k x / period} (orders k = 1..K) on x = n / t, n < period t."""
+def _samples(P: np.ndarray, period: int, t: int, spec: np.ndarray) -> np.ndarray:
+    """Re sum_k P_k e^{2 pi i k x / period} (orders k = 1..K) on x = n / t, n < period t;
+    ``spec`` (>= rows, period t // 2 + 1) is zero outside columns 1..K and is reused."""
     n = period * t
-    spec = np.zeros((P.shape[0], n // 2 + 1), dtype=complex)
-    np.multiply(P, 0.5 * n, out=spec[:, 1:P.shape[1] + 1])
-    return sp_fft.irfft(spec, n=n, axis=1, overwrite_x=True)
+    part = spec[:P.shape[0]]
+    np.multiply(P, 0.5 * n, out=part[:, 1:P.shape[1] + 1])
+    return sp_fft.irfft(part, n=n, axis=1)
 
 
 def hunting_maximum(A: np.ndarray, B: np.ndarray, teeth_pinion: int, teeth_gear: int,
@@ -74,9 +75,12 @@ def hunting_maximum(A: np.ndarray, B: np.ndarray, teeth_pinion: int, teeth_gear:
     meets = np.zeros((z1, z2), dtype=bool)
     meets[q % z1, q % z2] = True  # all pairs when z1, z2 are coprime
     best = np.empty(s)
+    spec_a = np.zeros((min(s, CHUNK_ROWS), z1 * t // 2 + 1), dtype=complex)
+    spec_b = np.zeros((min(s, CHUNK_ROWS), z2 * t // 2 + 1), dtype=complex)
     rows, points, values = [], [], []
     for i in range(0, s, CHUNK_ROWS):
-        a, b = _samples(A[i:i + CHUNK_ROWS], z1, t), _samples(B[i:i + CHUNK_ROWS], z2, t)
+        a = _samples(A[i:i + CHUNK_ROWS], z1, t, spec_a)
+        b = _samples(B[i:i + CHUNK_ROWS], z2, t, spec_b)
         m = a.shape[0]
         bound = quadratic[i:i + m]
         upper = a.reshape(m, z1, t).max(axis=1) + b.reshape(m, z2, t).max(axis=1)  # U_k
