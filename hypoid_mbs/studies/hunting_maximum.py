@@ -77,7 +77,7 @@ def hunting_maximum(A: np.ndarray, B: np.ndarray, teeth_pinion: int, teeth_gear:
     best = np.empty(s)
     spec_a = np.zeros((min(s, CHUNK_ROWS), z1 * t // 2 + 1), dtype=complex)
     spec_b = np.zeros((min(s, CHUNK_ROWS), z2 * t // 2 + 1), dtype=complex)
-    rows, points, values = [], [], []
+    rows, points, values, ceilings = [], [], [], []
     for i in range(0, s, CHUNK_ROWS):
         a = _samples(A[i:i + CHUNK_ROWS], z1, t, spec_a)
         b = _samples(B[i:i + CHUNK_ROWS], z2, t, spec_b)
@@ -120,11 +120,21 @@ def hunting_maximum(A: np.ndarray, B: np.ndarray, teeth_pinion: int, teeth_gear:
         rows.append(cr[keep] + i)
         points.append((n[keep] + np.clip(shift[keep], -0.5, 0.5)) * spacing)
         values.append(here[keep])
-    rows, x, values = np.concatenate(rows), np.concatenate(points), np.concatenate(values)
-    for k in range(0, rows.size, CANDIDATES):
-        sl = slice(k, k + CANDIDATES)
-        values[sl] = _ascend(A[rows[sl]], B[rows[sl]], z1, z2, x[sl], values[sl], spacing)
-    np.maximum.at(best, rows, values)
+        ceilings.append(vertex[keep] + cubic[cr[keep] + i])
+    rows, x = np.concatenate(rows), np.concatenate(points)
+    values, ceiling = np.concatenate(values), np.concatenate(ceilings)
+    # each row's highest crest first: its refined value then rules out every other crest
+    # whose ceiling (vertex + cubic bound) stays below it
+    order = np.lexsort((-ceiling, rows))  # by row, highest ceiling first
+    lead = np.zeros(rows.size, dtype=bool)
+    lead[order[np.diff(rows[order], prepend=-1) != 0]] = True
+    for group in (np.flatnonzero(lead), None):
+        if group is None:
+            group = np.flatnonzero(~lead & (ceiling >= best[rows]))
+        for k in range(0, group.size, CANDIDATES):
+            g = group[k:k + CANDIDATES]
+            values[g] = _ascend(A[rows[g]], B[rows[g]], z1, z2, x[g], values[g], spacing)
+        np.maximum.at(best, rows[group], values[group])
     return best
 
 
