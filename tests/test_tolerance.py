@@ -129,10 +129,12 @@ def test_draws_are_gears_of_the_grade_and_the_report_counts_them():
 
 
 def test_stacked_draws_equal_the_per_variant_path():
-    """grade_kv (model, modes and mesh gain once, P = c G for every draw, the maxima of all
-    draws together) against pitch_error_kv per draw (everything rebuilt, P from
-    output_phasors). The two differ only in the order of the products z (z c T - c) and
-    c z (z T - 1): a few ulp per phasor over 1353 orders, observed 2e-12 of Kv - 1; 1e-10."""
+    """grade_kv (model, modes and mesh gain once, the draws' linear load sharing, P = c G on
+    the rotation orders, the hunting maxima of all draws together) against pitch_error_kv
+    per draw (everything rebuilt, exact load sharing, P from output_phasors at all 1353
+    orders). They differ by the order of sums and products (z (z c T - c) against
+    c z (z T - 1), the weighted sum against the sorted one): a few ulp per phasor, observed
+    3e-12 of Kv - 1; 1e-10."""
     from hypoid_mbs.studies.tolerance import grade_kv, variant_seeds
 
     s = hm.load_scenario("seed_table")

@@ -17,9 +17,14 @@ takes every pair (q mod z1, q mod z2) once), so only the phases k whose U_k reac
 sample less the grid's error bound are looked at, and there only the pairs of pinion and gear
 samples that can reach it. As in
 :func:`hypoid_mbs.studies.tolerance.series_maximum`, every sampled crest within the error
-bound 1/2 (pi / (L T))^2 sum m^2 |P_m| of the best sample may hold the maximum and is refined
-by Newton steps on f' = 0 (f, f', f'' of each part from its own few orders), so the result is
-the same maximum to round-off.
+bound 1/8 spacing^2 max|f''| of the best sample may hold the maximum. A crest is dropped
+when its ceiling - the vertex of the parabola through it and its neighbours plus the
+Lagrange remainder max|f'''| spacing^3 / (9 sqrt 3) of that parabola - stays below the best
+sample, or below the refined maximum of its row's highest crest, which is refined first. The
+others are refined by Newton steps on f' = 0 from the vertex (f, f', f'' of each part from
+its own few orders), so the result is the same maximum to round-off. T = 48 samples per
+mesh cycle (16 per period of the third mesh harmonic) was the fastest of 24, 32, 40 and 48
+for the seed: fewer samples leave more crests to refine.
 """
 
 from __future__ import annotations
