@@ -22,9 +22,10 @@ when its ceiling - the vertex of the parabola through it and its neighbours plus
 Lagrange remainder max|f'''| spacing^3 / (9 sqrt 3) of that parabola - stays below the best
 sample, or below the refined maximum of its row's highest crest, which is refined first. The
 others are refined by Newton steps on f' = 0 from the vertex (f, f', f'' of each part from
-its own few orders), so the result is the same maximum to round-off. T = 48 samples per
-mesh cycle (16 per period of the third mesh harmonic) was the fastest of 24, 32, 40 and 48
-for the seed: fewer samples leave more crests to refine.
+its own few orders), so the result is the same maximum to round-off. T = 32 samples per
+mesh cycle (~11 per period of the third mesh harmonic) was the fastest of 16, 24, 32, 40 and
+48 for the seed's draws (alternated runs, CPU time): fewer samples leave more crests to
+refine, more cost FFT time.
 """
 
 from __future__ import annotations
@@ -36,7 +37,7 @@ import scipy.fft as sp_fft
 
 from hypoid_mbs.solvers.analytic.periodic_extrema import derivatives
 
-SAMPLES_PER_CYCLE = 48  # T: > 2 x the harmonics per mesh cycle (each part's Nyquist)
+SAMPLES_PER_CYCLE = 32  # T: > 2 x the harmonics per mesh cycle (each part's Nyquist)
 NEWTON_STEPS = 3  # from the parabola vertex, O(spacing^3) off: quadratic convergence
 STEP_TOLERANCE = 1e-9  # mesh cycles
 CHUNK_ROWS = 512  # series whose samples are held at once
