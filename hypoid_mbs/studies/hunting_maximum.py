@@ -35,8 +35,6 @@ import math
 import numpy as np
 import scipy.fft as sp_fft
 
-from hypoid_mbs.solvers.analytic.periodic_extrema import derivatives
-
 SAMPLES_PER_CYCLE = 32  # T: > 2 x the harmonics per mesh cycle (each part's Nyquist)
 NEWTON_STEPS = 3  # from the parabola vertex, O(spacing^3) off: quadratic convergence
 STEP_TOLERANCE = 1e-9  # mesh cycles
@@ -144,20 +142,45 @@ def hunting_maximum(A: np.ndarray, B: np.ndarray, teeth_pinion: int, teeth_gear:
     return best
 
 
+def _powers(phase: np.ndarray, orders: int) -> np.ndarray:
+    """e^{i k phase} for k = 1..K (S, K) in two levels, w^k = w^(k mod m) (w^m)^(k div m)
+    with m ~ sqrt(K): ~2 sqrt(K) vector products and one broadcast product instead of K
+    sequential ones; |w| = 1 to round-off, so the error grows like sqrt(K) eps."""
+    m = max(1, math.isqrt(orders))
+    w = np.exp(1j * phase)
+    low = np.empty((phase.size, m), dtype=complex)  # w^0 .. w^(m-1)
+    low[:, 0] = 1.0
+    for k in range(1, m):
+        np.multiply(low[:, k - 1], w, out=low[:, k])
+    high = np.empty((phase.size, orders // m + 1), dtype=complex)  # w^0, w^m, w^2m ...
+    high[:, 0] = 1.0
+    step = low[:, m - 1] * w
+    for k in range(1, high.shape[1]):
+        np.multiply(high[:, k - 1], step, out=high[:, k])
+    return (high[:, :, None] * low[:, None, :]).reshape(phase.size, -1)[:, 1:orders + 1]
+
+
+def _part(P: np.ndarray, omega: float, x: np.ndarray) -> tuple[np.ndarray, np.ndarray,
+                                                               np.ndarray]:
+    """f, f', f'' in x of Re sum_k P_k e^{i k omega x} (orders k = 1..K), one x per row."""
+    k = np.arange(1, P.shape[1] + 1, dtype=float)
+    t = (P * _powers(omega * x, P.shape[1])) @ np.stack([np.ones_like(k), k, k * k],
+                                                         axis=1).astype(complex)
+    return t[:, 0].real, -omega * t[:, 1].imag, -omega**2 * t[:, 2].real
+
+
 def _ascend(A: np.ndarray, B: np.ndarray, z1: int, z2: int, x: np.ndarray, value: np.ndarray,
             spacing: float) -> np.ndarray:
     """The highest value met by at most NEWTON_STEPS Newton steps on f'(x) = 0 from each
     start x (mesh cycles; steps clipped to a sample spacing). A start whose step falls below
     STEP_TOLERANCE has converged (its value then misses the crest by < 1/2 |f''| step^2,
     round-off) and is not evaluated again."""
-    ka, kb = np.arange(1, A.shape[1] + 1), np.arange(1, B.shape[1] + 1)
     wa, wb = 2 * np.pi / z1, 2 * np.pi / z2
     x, value = x.astype(float), value.astype(float)
     active = np.arange(x.size)
     for step_no in range(NEWTON_STEPS + 1):
-        a0, a1, a2 = derivatives(A[active], ka, wa * x[active])
-        b0, b1, b2 = derivatives(B[active], kb, wb * x[active])
-        g0, g1, g2 = a0 + b0, wa * a1 + wb * b1, wa**2 * a2 + wb**2 * b2
+        parts = (_part(A[active], wa, x[active]), _part(B[active], wb, x[active]))
+        g0, g1, g2 = (p + q for p, q in zip(*parts, strict=True))
         value[active] = np.maximum(value[active], g0)
         if step_no == NEWTON_STEPS:
             break
