@@ -95,3 +95,36 @@ def test_run_final_drive_runs_the_14dof_chain(monkeypatch, tmp_path):
         assert name in text
     (path,) = tmp_path.rglob("*.rrd")
     assert review(path).kv_exudyn == pytest.approx(run.peak_kv, rel=1e-12)
+
+
+def test_the_members_move_as_the_run_says(recorded):
+    """The 3D poses are Exudyn's own displacements at the sampled instants times the stated
+    scale (the translation part, built from the member frames here, not from the recording
+    code's scatter matrix), and each bearing's arrow is its recorded force on the housing
+    turned into global components; rerun stores 3D data as float32: 1e-6 of the largest."""
+    from test_member_poses import DOFS, _rows
+
+    from hypoid_mbs.outputs.recording.member_poses import ROOT, force_entity, pose_scale
+    from hypoid_mbs.outputs.recording.six_dof import arrow_scale_n_per_mm, static_force_vectors
+
+    path, run, _, summary = recorded
+    model = six_dof_model(hm.load_scenario("final_drive"))
+    rows = np.unique(np.linspace(0, run.t.size - 1, min(1200, run.t.size)).round().astype(int))
+    moved = np.asarray(run.dofs)[rows]
+    k = pose_scale(model, moved)
+    assert any(f"displaced x{k:g}" in note for note in summary.notes)
+    geo = model.geometry
+    for member, (x, _, _) in DOFS.items():
+        frame = getattr(geo, member)
+        u = moved[:, x:x + 3] @ np.array([frame.tangential, frame.radial, frame.axis])
+        t = _rows(path, f"{ROOT}/{member}/body", "Transform3D:translation")
+        np.testing.assert_allclose(t, k * u, rtol=0, atol=1e-6 * np.abs(k * u).max())
+    largest = max(float(np.linalg.norm(f)) for f in static_force_vectors(model).values())
+    m_per_n = 1e-3 / arrow_scale_n_per_mm(model, largest)
+    for member in ("pinion", "gear"):
+        frame = getattr(geo, member)
+        r = np.column_stack([frame.tangential, frame.radial, frame.axis])
+        for b in model.bearings[member]:
+            arrow = _rows(path, force_entity(b.name), "Arrows3D:vectors")
+            want = m_per_n * run.bearing_forces[b.name][rows, :3] @ r.T
+            np.testing.assert_allclose(arrow, want, rtol=0, atol=1e-6 * np.abs(want).max())

@@ -94,13 +94,20 @@ def cycle_frames(model: SixDofModel, cycle: SteadyCycle, frames: int = CYCLE_FRA
     displacements X_bar + Re sum_h X_h e^{i h phi} and each bearing's force on the housing
     (frames, 3) in global components (N)."""
     phi = cycle.phases(frames)
-    loads = cycle.bearing_loads(model, phi)
+    forces = global_bearing_forces(model, cycle.bearing_loads(model, phi))
+    return phi / cycle.mesh_frequency, cycle.displacements(phi), forces
+
+
+def global_bearing_forces(model: SixDofModel, loads: dict[str, np.ndarray]
+                          ) -> dict[str, np.ndarray]:
+    """Each bearing's force on the housing (F, 3) in global components (N) from its (F, >= 3)
+    loads in its member's frame (F_t, F_r, F_a, ...)."""
     forces = {}
     for member in MEMBERS:
         r = frame_matrix(getattr(model.geometry, member))
         for b in model.bearings[member]:
-            forces[b.name] = loads[b.name][:, :3] @ r.T
-    return phi / cycle.mesh_frequency, cycle.displacements(phi), forces
+            forces[b.name] = np.asarray(loads[b.name], float)[:, :3] @ r.T
+    return forces
 
 
 def six_dof_blueprint(scale_n_per_mm: float, harmonics: np.ndarray,

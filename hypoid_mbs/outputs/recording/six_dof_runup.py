@@ -2,8 +2,9 @@
 on their bearings) against the analytic 14-DOF Kv: the Kv envelope beside the analytic Kv at
 the instantaneous speed (and + the ramp's inertia load), the mesh force, each bearing's force
 and the misalignment at the mesh (Delta E, P, G, Sigma) over time and speed; in 3D the pitch
-cones, the bearings and their static force arrows (:mod:`six_dof`); the summary for
-``hypoid-mbs review``."""
+cones, the bearings and their static force arrows (:mod:`six_dof`), and the members at their
+displaced poses over the run, exaggerated by a stated factor, with each bearing's force
+(:mod:`member_poses`); the summary for ``hypoid-mbs review``."""
 
 from __future__ import annotations
 
@@ -17,10 +18,12 @@ from hypoid_mbs.model.six_dof_model import SixDofModel
 from hypoid_mbs.outputs.recording.blueprint import TIMELINES, _plot, _text
 from hypoid_mbs.outputs.recording.documents import record_summary, scenario_markdown
 from hypoid_mbs.outputs.recording.kv_curve import AT_SPEED_RGB, PLUS_RAMP_RGB
+from hypoid_mbs.outputs.recording.member_poses import eye, log_member_poses, pose_scale
 from hypoid_mbs.outputs.recording.scene import record_scene
 from hypoid_mbs.outputs.recording.six_dof import (
     MISALIGNMENT_LABELS,
     arrow_scale_n_per_mm,
+    global_bearing_forces,
     record_bearings,
     static_force_vectors,
 )
@@ -34,9 +37,25 @@ from hypoid_mbs.results.six_dof_runup import SixDofSweep
 
 COMMAND = "run"
 EXUDYN_RGB = (30, 90, 200)
+# Poses drawn in 3D: evenly spaced samples of the run (a transform per member and an arrow
+# per bearing each; the whole run would repeat the drawing ~1e5 times for no visible gain).
+POSE_FRAMES = 1200
 
 
-def six_dof_runup_blueprint(scale_n_per_mm: float) -> rrb.Blueprint:
+def pose_frames(model: SixDofModel, runup: SixDofSweep, frames: int = POSE_FRAMES
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, dict[str, np.ndarray]]:
+    """Evenly spaced samples of the run for the 3D poses: times (s), speeds (rpm), the
+    (F, 14) displacements and each bearing's force on the housing (F, 3), global (N)."""
+    t = np.asarray(runup.t, float)
+    rows = np.unique(np.linspace(0, t.size - 1, min(frames, t.size)).round().astype(int))
+    loads = {b: np.asarray(f)[rows] for b, f in runup.bearing_forces.items()}
+    return (t[rows], np.asarray(runup.speed_rpm, float)[rows], np.asarray(runup.dofs)[rows],
+            global_bearing_forces(model, loads))
+
+
+def six_dof_runup_blueprint(scale_n_per_mm: float, pose_scale_factor: float | None = None,
+                            camera: rrb.archetypes.EyeControls3D | None = None
+                            ) -> rrb.Blueprint:
     kv = _plot("/kv", "Kv: blue Exudyn envelope (14-DOF) · green analytic 14-DOF at n(t) · "
                "magenta + ramp load")
     tabs = rrb.Tabs(
@@ -46,8 +65,11 @@ def six_dof_runup_blueprint(scale_n_per_mm: float) -> rrb.Blueprint:
         _plot("/mesh_force", "Mesh force Fn (N), Exudyn"),
         name="Bearings, misalignment, mesh force")
     left = rrb.Vertical(kv, tabs, row_shares=[2, 3])
-    view = rrb.Spatial3DView(origin="/world", name="Bearings and static bearing forces "
-                             f"(arrow 1 mm = {scale_n_per_mm:g} N)")
+    name = f"Bearings, static bearing forces red (arrow 1 mm = {scale_n_per_mm:g} N)"
+    if pose_scale_factor is not None:
+        name += (f"; members displaced x{pose_scale_factor:g} with each bearing's force "
+                 "(magenta), over the run")
+    view = rrb.Spatial3DView(origin="/world", name=name, eye_controls=camera)
     docs = rrb.Tabs(_text("/docs/summary", "Summary"), _text("/docs/report", "Report"),
                     _text("/docs/bearings", "Bearings"), _text("/docs/scenario", "Scenario"),
                     name="Documents")
@@ -72,12 +94,22 @@ def write_six_dof_runup(s: Scenario, model: SixDofModel, runup: SixDofSweep, *,
     largest = max((float(np.linalg.norm(f)) for f in static_force_vectors(model).values()),
                   default=0.0)
     scale = arrow_scale_n_per_mm(model, largest)
-    with Recording(s.name, command, detail, target, six_dof_runup_blueprint(scale)) as rec:
+    times, speeds, moved, forces = pose_frames(model, runup)
+    exaggeration = pose_scale(model, moved)
+    with Recording(s.name, command, detail, target,
+                   six_dof_runup_blueprint(scale, exaggeration, eye(model))) as rec:
         md = rr.MediaType.MARKDOWN
         rec.static("docs/scenario", rr.TextDocument(scenario_markdown(s), media_type=md))
         rec.static("docs/report", rr.TextDocument(f"```\n{report}\n```", media_type=md))
         record_scene(rec, model.geometry, s)
         bearings_doc = record_bearings(rec, model, scale) if rec.active else ""
+        log_member_poses(rec, model, times, moved, forces, exaggeration, newtons_per_mm=scale,
+                         speeds_rpm=speeds)
+        bearings_doc += (f"\n\nMembers in 3D: displaced x{exaggeration:g} (translation and "
+                         "tilt; the turning about their own axes, the transmission error, is "
+                         "not drawn),"
+                         f" at {times.size} instants of the run, with each bearing's force "
+                         f"on the housing as a magenta arrow (1 mm = {scale:g} N).")
         rec.static("docs/bearings", rr.TextDocument(bearings_doc, media_type=md))
         idx = index_columns(t, speed)
         at_kv = index_columns(times_at_speeds(t, speed, kv_speeds), kv_speeds)
@@ -120,7 +152,8 @@ def write_six_dof_runup(s: Scenario, model: SixDofModel, runup: SixDofSweep, *,
                    "bodies; the analytic reference is the 14-DOF model with G(Omega)",
                    *[f"bearing {b}: max |F| {v / 1e3:.3f} kN over the run"
                      for b, v in peak_force.items()],
-                   f"3D view: static bearing forces as arrows, 1 mm = {scale:g} N", *notes],
+                   f"3D view: static bearing forces as arrows, 1 mm = {scale:g} N; the "
+                   f"members displaced x{exaggeration:g} over the run", *notes],
             **summary)
         record_summary(rec, out)
     return out
