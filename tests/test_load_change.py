@@ -133,6 +133,7 @@ def test_load_command_reports_the_clunk_and_records_it(tmp_path):
     from click.testing import CliRunner
 
     from hypoid_mbs.cli.main import main
+    from hypoid_mbs.outputs.recording.load_change import LOAD_ENTITY
     from hypoid_mbs.outputs.review import read_entities
 
     r = CliRunner().invoke(main, ["load", "seed", "--kind", "reversal", "--settle", "0.03",
@@ -140,7 +141,7 @@ def test_load_command_reports_the_clunk_and_records_it(tmp_path):
     assert r.exit_code == 0, r.output
     assert "backlash 100 µm assumed" in r.output and "impact on the coast flank" in r.output
     (path,) = tmp_path.glob("*.rrd")
-    torque = read_entities(path, {"speed/load_torque_nm"})["speed/load_torque_nm"].scalars()
+    torque = read_entities(path, {LOAD_ENTITY})[LOAD_ENTITY].scalars()
     # the recorded load is the preset's: T/4 -> -T/4 of the seed's 2000 N m
     assert torque[0] == pytest.approx(500.0) and torque[-1] == pytest.approx(-500.0)
     bad = CliRunner().invoke(main, ["load", "seed", "--profile", "0.1:5,0.05:3"])

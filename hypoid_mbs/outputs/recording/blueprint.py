@@ -69,9 +69,12 @@ def _documents() -> rrb.Tabs:
     )
 
 
-def _signals(orders: bool = False) -> rrb.Tabs:
+def _signals(orders: bool = False, load_torque: bool = False) -> rrb.Tabs:
     extra = [_plot("/order_tracks", "Order tracks (Exudyn)")] if orders else []
+    # a run under a changing load: its torque first (N m has no place on the speed's axis)
+    first = [_plot("/load_torque", "Load torque (N m)")] if load_torque else []
     return rrb.Tabs(
+        *first,
         _plot("/speed", "Speed (rpm)", plot_legend=NO_LEGEND),  # one series, named above
         _plot("/dofs", "DOFs: x, y, z (m)", contents=TRANSLATIONS),
         _plot("/dofs", "DOFs: theta (rad)", contents=ROTATIONS),
@@ -89,21 +92,22 @@ def run_blueprint(*, sweep: bool, exudyn: bool, time_domain: bool = True,
                   force_title: str | None = None, campbell: bool = False,
                   orders: bool = False,
                   campbell_range_hz: tuple[float, float] | None = None,
-                  kv_title: str | None = None) -> rrb.Blueprint:
+                  kv_title: str | None = None, load_torque: bool = False) -> rrb.Blueprint:
     """Layout of a run's recording. ``time_domain=False``: an analytic Kv curve only.
     ``kv_range``: fixed y range of the Kv plot (else auto); ``force_title`` and
     ``kv_title``: the mesh-force and Kv plots' names, which then carry their colour key in
     place of a legend (a legend covers a sweep's curves in any corner); ``campbell``: a
     Campbell diagram below the Kv curve (same speed axis), its frequency axis over
     ``campbell_range_hz`` (just above the highest mode: the order lines would stretch it to
-    h z_p n_max / 60); ``orders``: a tab with a sweep's order tracks."""
+    h z_p n_max / 60); ``orders``: a tab with a sweep's order tracks; ``load_torque``: a
+    first tab with the load torque of a run under a changing load."""
     axis = None if kv_range is None else rrba.ScalarAxis(range=kv_range, zoom_lock=False)
     kv = _plot("/kv", kv_title or "Kv = max Fn / static Fn", axis_y=axis, **_keyed(kv_title))
     if time_domain or exudyn:
         title = force_title or ("Mesh force: Exudyn vs analytic" if exudyn
                                 else "Mesh force (analytic)")
         left = rrb.Vertical(_plot("/mesh_force", title, **_keyed(force_title)), kv,
-                            _signals(orders), row_shares=[3, 2, 3])
+                            _signals(orders, load_torque), row_shares=[3, 2, 3])
     else:
         below = [_plot("/fn_min", "min Fn (N), analytic", plot_legend=NO_LEGEND)]
         if campbell:

@@ -22,11 +22,11 @@ from hypoid_mbs.outputs.reports.load_change import load_change_lines
 from hypoid_mbs.parameters.scenario import Scenario
 from hypoid_mbs.results.multibody import SEPARATED, MultibodyLoadChange
 
-LOAD_ENTITY = "speed/load_torque_nm"  # beside the speed: both are the drive's set points
+LOAD_ENTITY = "load_torque/set_nm"  # the load torque T_L(t), in its own tab
 # A mesh following LTCA tables: the torque they were read at (beside T_L) and its k_bar
-# (beside the mesh stiffness k(phi) of the start torque's mesh)
-MESH_TORQUE_ENTITY = "speed/mesh_table_torque_nm"
-MESH_STIFFNESS_ENTITY = "mesh/mean_stiffness_followed_n_per_m"
+# (beside the mesh stiffness k(phi) of the start torque's mesh, in that tab)
+MESH_TORQUE_ENTITY = "load_torque/mesh_table_nm"
+MESH_STIFFNESS_ENTITY = "mesh/stiffness_n_per_m/mean_followed"
 
 
 def write_load_change(s: Scenario, run: MultibodyLoadChange, *, model: LinearModel,
@@ -38,7 +38,7 @@ def write_load_change(s: Scenario, run: MultibodyLoadChange, *, model: LinearMod
     t = np.asarray(run.t, float)
     fn = np.asarray(run.mesh_force, float)
     detail = detail or speed_detail(run.speed, suffix="load")
-    layout = run_blueprint(sweep=False, exudyn=True,
+    layout = run_blueprint(sweep=False, exudyn=True, load_torque=True,
                            force_title="Mesh force under the changing load (Exudyn; < 0: "
                                        "coast flank)")
     with Recording(s.name, "load", detail, target, layout) as rec:
