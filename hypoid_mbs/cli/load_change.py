@@ -7,13 +7,13 @@ from __future__ import annotations
 import click
 
 from hypoid_mbs.cli.multibody import _finish
-from hypoid_mbs.cli.operating_map import _tables
 from hypoid_mbs.cli.option_names import as_options
 from hypoid_mbs.cli.progress import SimulationProgress
 from hypoid_mbs.cli.recordings import run_model
+from hypoid_mbs.cli.torque_tables import loaded_tables, table_options
 from hypoid_mbs.errors import HypoidInputError
 from hypoid_mbs.mesh.excitation import mesh_excitation
-from hypoid_mbs.mesh.load_dependence import scenario_at_torque, torque_tables
+from hypoid_mbs.mesh.load_dependence import scenario_at_torque
 from hypoid_mbs.outputs.recording.load_change import write_load_change
 from hypoid_mbs.outputs.recording.target import RecordingTarget, recording_options, run_notes
 from hypoid_mbs.outputs.reports.load_change import load_change_lines
@@ -64,14 +64,8 @@ def _profile(text: str) -> TorqueProfile:
 @click.option("--settle", "settle_time_s", type=float, default=None,
               help="Time run after the profile's last point (s); default: the start "
                    "transient's decay to 1 %.")
-@click.option("--mesh", type=click.Choice(MESHES), default="scenario", show_default=True,
-              help="The scenario's LTE throughout, or LTCA tables (--table) followed at the "
-                   "mesh's cycle-mean torque every step.")
-@click.option("--table", "tables", multiple=True, metavar="TORQUE_NM=PATH",
-              help="An LTCA table (CSV as for lte_table_csv) at one torque; repeat per torque "
-                   "(--mesh tables).")
-@click.option("--extrapolate", is_flag=True,
-              help="Allow a profile beyond the tabulated torques (--mesh tables).")
+@table_options(MESHES, "scenario", "The scenario's LTE throughout, or LTCA tables (--table) "
+               "followed at the mesh's cycle-mean torque every step.")
 @recording_options
 def load_change(scenario: str, speed_rpm: float, kind: str, profile: str | None,
                 backlash_um: float | None, settle_time_s: float | None, mesh: str,
@@ -80,11 +74,7 @@ def load_change(scenario: str, speed_rpm: float, kind: str, profile: str | None,
     """Exudyn under a changing load torque: ramp, tip-in / tip-out, or reversal (clunk)."""
     s = load_scenario(scenario)
     load = _profile(profile) if profile else preset(kind, s.load.load_torque)
-    given = _tables(tables)
-    if given and mesh != "tables":
-        raise HypoidInputError("--table", tables[0], "only with --mesh tables")
-    loaded = (torque_tables(given, s.gear_set.teeth_pinion, s.stiffness.mesh_mean,
-                            extrapolate=extrapolate) if mesh == "tables" else None)
+    loaded = loaded_tables(s, mesh, tables, extrapolate)
     notes = []
     if min(load.torques_nm) <= 0.0 and backlash_um is None:
         backlash_um = REVERSAL_BACKLASH_UM

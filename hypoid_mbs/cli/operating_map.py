@@ -9,8 +9,9 @@ from pathlib import Path
 import click
 
 from hypoid_mbs.cli.options import option_speeds, speed_options
+from hypoid_mbs.cli.torque_tables import loaded_tables, table_entries, table_options
 from hypoid_mbs.errors import HypoidInputError
-from hypoid_mbs.mesh.load_dependence import MESH_SOURCES, torque_tables
+from hypoid_mbs.mesh.load_dependence import MESH_SOURCES
 from hypoid_mbs.model.linear_model import linear_model
 from hypoid_mbs.model.modal import modal_analysis
 from hypoid_mbs.outputs.figures.footnote import scenario_footnote
@@ -49,23 +50,6 @@ def _numbers(text: str, option: str) -> list[float]:
                                + DEFAULT_TORQUES) from None
 
 
-def _tables(entries: tuple[str, ...]) -> dict[float, str] | str:
-    """{torque: path} of TORQUE_NM=PATH entries, or the one PATH of a table with a torque_nm
-    column."""
-    out = {}
-    for entry in entries:
-        torque, sep, path = entry.partition("=")
-        if not sep:
-            if len(entries) > 1:
-                raise HypoidInputError("--table", entry, "one CSV with a torque_nm column, or "
-                                       "TORQUE_NM=PATH.csv entries (not both)")
-            return entry
-        if not path:
-            raise HypoidInputError("--table", entry, "TORQUE_NM=PATH.csv, e.g. 500=lte_500.csv")
-        out[_numbers(torque, "--table")[0]] = path
-    return out
-
-
 @click.command(name="map")
 @recording_options
 @click.argument("scenario", default="seed", required=False)
@@ -73,15 +57,8 @@ def _tables(entries: tuple[str, ...]) -> dict[float, str] | str:
               help="Load torques on the output (N m, comma-separated, increasing; < 0: the "
                    "coast flank, e.g. -300,-100,100,300).")
 @speed_options()
-@click.option("--mesh", type=click.Choice(MESH_SOURCES), default="tooth_pairs",
-              show_default=True,
-              help="Mesh at each torque: tooth pairs re-shared, the scenario's LTE, or "
-                   "LTCA tables (--table).")
-@click.option("--table", "tables", multiple=True, metavar="TORQUE_NM=PATH | PATH",
-              help="An LTCA table (CSV as for lte_table_csv) at one torque, repeated per torque; "
-                   "or one CSV with a torque_nm column holding them all (< 0: coast flank).")
-@click.option("--extrapolate", is_flag=True,
-              help="Allow torques outside the tabulated range (--mesh tables).")
+@table_options(MESH_SOURCES, "tooth_pairs", "Mesh at each torque: tooth pairs re-shared, the "
+               "scenario's LTE, or LTCA tables (--table).")
 @click.option("--plot", "plot_file", type=click.Path(dir_okay=False), default=None,
               help="PNG file (default logs/<scenario>-map-<digest>.png).")
 def operating_map_command(scenario: str, torques: str, from_rpm: float, to_rpm: float,
@@ -90,11 +67,8 @@ def operating_map_command(scenario: str, torques: str, from_rpm: float, to_rpm: 
     """Operating-point map: Kv, DTE per mesh order and bearing factors over speed x torque."""
     speeds = option_speeds(from_rpm, to_rpm, points)
     s = load_scenario(scenario)
-    given = _tables(tables)
-    if given and mesh != "tables":
-        raise HypoidInputError("--table", tables[0], "only with --mesh tables")
-    loaded = (torque_tables(given, s.gear_set.teeth_pinion, s.stiffness.mesh_mean,
-                            extrapolate=extrapolate) if mesh == "tables" else None)
+    loaded = loaded_tables(s, mesh, tables, extrapolate)
+    given = table_entries(tables)
     m = operating_map(s, _numbers(torques, "--torques"), speeds, mesh=mesh, tables=loaded)
     click.echo("\n".join([*operating_map_lines(m), *map_mode_lines(m)]))
     options = {"torques": list(m.torques_nm), "from": from_rpm, "to": to_rpm,

@@ -130,13 +130,22 @@ def six_dof_blueprint(scale_n_per_mm: float, harmonics: np.ndarray,
         name = (f"Members displaced x{pose[0]:g} over one mesh cycle at {pose[1]:.0f} rpm "
                 f"(max Kv; play sim_time), bearing forces: static red, dynamic purple "
                 f"(1 mm = {scale_n_per_mm:g} N)")
-    view = rrb.Spatial3DView(origin="/world", name=name, eye_controls=camera)
-    docs = rrb.Tabs(_text("/docs/summary", "Summary"), _text("/docs/six_dof", "14-DOF report"),
+    return members_blueprint(left, name, camera, ("/docs/six_dof", "14-DOF report"),
+                             TIMELINES[1])
+
+
+def members_blueprint(left: rrb.Container, view_name: str,
+                      camera: rrba.EyeControls3D | None, report: tuple[str, str],
+                      timeline: str) -> rrb.Blueprint:
+    """A 14-DOF recording's layout: ``left`` (its plots) beside the 3D view of the members
+    and the documents (summary, ``report`` = (entity, title), bearings, scenario)."""
+    view = rrb.Spatial3DView(origin="/world", name=view_name, eye_controls=camera)
+    docs = rrb.Tabs(_text("/docs/summary", "Summary"), _text(*report),
                     _text("/docs/bearings", "Bearings"), _text("/docs/scenario", "Scenario"),
                     name="Documents")
     return rrb.Blueprint(rrb.Horizontal(left, rrb.Vertical(view, docs, row_shares=[3, 2]),
                                         column_shares=[3, 2]),
-                         rrb.TimePanel(timeline=TIMELINES[1], state="expanded"),
+                         rrb.TimePanel(timeline=timeline, state="expanded"),
                          rrb.SelectionPanel(state="collapsed"), collapse_panels=False)
 
 

@@ -15,7 +15,7 @@ import rerun as rr
 import rerun.blueprint as rrb
 
 from hypoid_mbs.model.six_dof_model import SixDofModel
-from hypoid_mbs.outputs.recording.blueprint import TIMELINES, _plot, _text
+from hypoid_mbs.outputs.recording.blueprint import TIMELINES, _plot
 from hypoid_mbs.outputs.recording.documents import record_summary, scenario_markdown
 from hypoid_mbs.outputs.recording.kv_curve import AT_SPEED_RGB, PLUS_RAMP_RGB
 from hypoid_mbs.outputs.recording.member_poses import eye, log_member_poses, pose_scale
@@ -24,6 +24,7 @@ from hypoid_mbs.outputs.recording.six_dof import (
     MISALIGNMENT_LABELS,
     arrow_scale_n_per_mm,
     global_bearing_forces,
+    members_blueprint,
     record_bearings,
     static_force_vectors,
 )
@@ -69,14 +70,7 @@ def six_dof_runup_blueprint(scale_n_per_mm: float, pose_scale_factor: float | No
     if pose_scale_factor is not None:
         name += (f"; members displaced x{pose_scale_factor:g} with each bearing's force "
                  "(magenta), over the run")
-    view = rrb.Spatial3DView(origin="/world", name=name, eye_controls=camera)
-    docs = rrb.Tabs(_text("/docs/summary", "Summary"), _text("/docs/report", "Report"),
-                    _text("/docs/bearings", "Bearings"), _text("/docs/scenario", "Scenario"),
-                    name="Documents")
-    return rrb.Blueprint(rrb.Horizontal(left, rrb.Vertical(view, docs, row_shares=[3, 2]),
-                                        column_shares=[3, 2]),
-                         rrb.TimePanel(timeline=TIMELINES[0], state="expanded"),
-                         rrb.SelectionPanel(state="collapsed"), collapse_panels=False)
+    return members_blueprint(left, name, camera, ("/docs/report", "Report"), TIMELINES[0])
 
 
 def write_six_dof_runup(s: Scenario, model: SixDofModel, runup: SixDofSweep, *,
