@@ -51,6 +51,13 @@ _LAZY = {
     "simulate_coastdown": "hypoid_mbs.solvers.multibody.simulate",
     "simulate_runup": "hypoid_mbs.solvers.multibody.simulate",
     "simulate_steady": "hypoid_mbs.solvers.multibody.simulate",
+    "simulate_load_change": "hypoid_mbs.solvers.multibody.simulate",
+    "TorqueProfile": "hypoid_mbs.solvers.multibody.drive",
+    "six_dof_model": "hypoid_mbs.model.six_dof_model",
+    "six_dof_curve": "hypoid_mbs.solvers.analytic.six_dof",
+    "six_dof_steady": "hypoid_mbs.solvers.multibody.six_dof_steady",
+    "simulate_six_dof_runup": "hypoid_mbs.solvers.multibody.six_dof_runup",
+    "simulate_six_dof_coastdown": "hypoid_mbs.solvers.multibody.six_dof_runup",
 }
 
 __all__ = [
@@ -63,6 +70,7 @@ __all__ = [
     "SolverError",
     "Study",
     "ToothPairMesh",
+    "TorqueProfile",
     "bearing_force_spectra",
     "campbell",
     "dynamic_load_factor",
@@ -81,8 +89,14 @@ __all__ = [
     "run_study",
     "sensitivity",
     "simulate_coastdown",
+    "simulate_load_change",
     "simulate_runup",
+    "simulate_six_dof_coastdown",
+    "simulate_six_dof_runup",
     "simulate_steady",
+    "six_dof_curve",
+    "six_dof_model",
+    "six_dof_steady",
     "sobol_indices",
     "stability_chart",
     "steady_state",
@@ -99,6 +113,7 @@ if TYPE_CHECKING:  # the same names, eagerly, for type checkers and editors
     from hypoid_mbs.mesh.tooth_pairs import ToothPairMesh, tooth_pair_mesh
     from hypoid_mbs.model.linear_model import LinearModel, linear_model
     from hypoid_mbs.model.modal import ModalAnalysis, modal_analysis
+    from hypoid_mbs.model.six_dof_model import six_dof_model
     from hypoid_mbs.parameters.scenario import Scenario, load_scenario
     from hypoid_mbs.results.order_tracks import order_tracks
     from hypoid_mbs.results.transmission_error import transmission_error_history
@@ -109,14 +124,22 @@ if TYPE_CHECKING:  # the same names, eagerly, for type checkers and editors
     from hypoid_mbs.solvers.analytic.kv_curve import dynamic_load_factor
     from hypoid_mbs.solvers.analytic.operating_map import operating_map
     from hypoid_mbs.solvers.analytic.order_amplitudes import order_amplitudes
+    from hypoid_mbs.solvers.analytic.six_dof import six_dof_curve
     from hypoid_mbs.solvers.analytic.stability_chart import stability_chart
     from hypoid_mbs.solvers.analytic.steady_state import steady_state
     from hypoid_mbs.solvers.analytic.transmission_error import transmission_error
+    from hypoid_mbs.solvers.multibody.drive import TorqueProfile
     from hypoid_mbs.solvers.multibody.simulate import (
         simulate_coastdown,
+        simulate_load_change,
         simulate_runup,
         simulate_steady,
     )
+    from hypoid_mbs.solvers.multibody.six_dof_runup import (
+        simulate_six_dof_coastdown,
+        simulate_six_dof_runup,
+    )
+    from hypoid_mbs.solvers.multibody.six_dof_steady import six_dof_steady
     from hypoid_mbs.studies.dataset import read_results
     from hypoid_mbs.studies.runner import run_study
     from hypoid_mbs.studies.sensitivity import sensitivity
