@@ -190,12 +190,20 @@ def test_header_errors(tmp_path):
         read_lte_table(_write(tmp_path / "ltca.csv"), Z_P)
 
 
-def test_map_command_reads_one_torque_table(tmp_path):
+def test_map_command_reads_one_torque_table(tmp_path, seed):
     from click.testing import CliRunner
 
     from hypoid_mbs.cli.main import main
+    from hypoid_mbs.geometry.hypoid import hypoid_geometry
 
-    path = _write(tmp_path / "ltca.csv")
+    # the model now meshes at the tables' point and line of action: give the seed's own
+    # (mean point, drive n at T > 0, coast n_c at T < 0), as an LTCA export of it would
+    geo = hypoid_geometry(seed)
+    point = tuple(1e3 * geo.mean_point)
+    physical = {t: (*v[:3], point, tuple(geo.line_of_action if t > 0 else
+                                         geo.coast_line_of_action))
+                for t, v in TABLES.items()}
+    path = _write(tmp_path / "ltca.csv", physical)
     r = CliRunner().invoke(main, ["map", "seed", "--mesh", "tables", "--table", path,
                                   "--torques", "-1000,500,2500", "--points", "20",
                                   "--plot", str(tmp_path / "m.png"), "--no-record"])

@@ -135,19 +135,22 @@ class HypoidGeometry:
     def mesh_vector(self) -> np.ndarray:
         """The mesh vector h: the mesh deflection is delta = h^T X (X in the model's DOF order),
         the generalized mesh force -F_n h."""
-        return self._mesh_vector_of(self.line_of_action)
+        return self.mesh_vector_at(self.line_of_action)
 
     @property
     def coast_mesh_vector(self) -> np.ndarray:
         """h_c: delta_c = h_c^T X compresses the coast flank, generalized force -F_c h_c."""
-        return self._mesh_vector_of(self.coast_line_of_action)
+        return self.mesh_vector_at(self.coast_line_of_action)
 
-    def _mesh_vector_of(self, n: np.ndarray) -> np.ndarray:
+    def mesh_vector_at(self, n: np.ndarray, point: np.ndarray | None = None) -> np.ndarray:
         """[0, lambda_p, n.t_p, n.r_p, n.a_p, -lambda_g, -n.t_g, -n.r_g, -n.a_g, 0] of the
-        line of action n, lambda = (r_P x n) . axis."""
+        line of action n (unit, force on the gear) through ``point`` (m, default the mean
+        point P), lambda = (r x n) . axis with r from each member's axis to the point; the
+        members' frames t, r, a stay those at P (the model's DOFs)."""
         p, g = self.pinion, self.gear
-        lam_p = float(np.cross(self.mean_point - p.center, n) @ p.axis)
-        lam_g = float(np.cross(self.mean_point - g.center, n) @ g.axis)
+        r = self.mean_point if point is None else point
+        lam_p = float(np.cross(r - p.center, n) @ p.axis)
+        lam_g = float(np.cross(r - g.center, n) @ g.axis)
         return np.array([
             0.0, lam_p, n @ p.tangential, n @ p.radial, n @ p.axis,
             -lam_g, -(n @ g.tangential), -(n @ g.radial), -(n @ g.axis), 0.0,

@@ -31,6 +31,11 @@ class MeshExcitation:
     mean_stiffness: float  # k_bar, N/m
     source: str = "fourier"
     flank: str = "drive"  # the flank it was measured on: the model is built on it
+    # Where an LTCA table gives them (mean over the cycle), in the geometry's frame
+    # (hypoid_mbs.geometry.hypoid): the model's mesh vector is built from them
+    # (linear_model); None: the geometry's mean point P and the flank's line of action.
+    mesh_point: np.ndarray | None = None  # (3,) m
+    line_of_action: np.ndarray | None = None  # (3,) unit, direction of the force on the gear
 
     @property
     def harmonics(self) -> np.ndarray:

@@ -15,7 +15,10 @@ at many loads). Two sources give the mesh at a torque T:
   does; between the tabulated torques each harmonic's real and imaginary part, and k_bar, are
   interpolated by a monotone piecewise-cubic (PCHIP: between two tabulated values it never
   overshoots them, so an interpolated LTE is never larger than both neighbours). Outside the
-  tabulated range the tables are refused unless extrapolation is asked for.
+  tabulated range the tables are refused unless extrapolation is asked for. Where every
+  table of a flank gives the mesh point and the line of action (their cycle means), they are
+  interpolated the same way and the excitation carries them: the linear model at that torque
+  builds its mesh vector h (lever arms and direction) and F_n_bar = T_L / lambda_g from them.
 
 The torque is the load torque T_L on the output (N m). T_L > 0 loads the drive flank;
 T_L < 0 (the load drives the gear backwards: coast, overrun) loads the coast flank, whose own
@@ -98,7 +101,8 @@ def scenario_at_torque(scenario: Scenario, torque_nm: float) -> Scenario:
 class TorqueTables:
     """LTCA tables at several torques, interpolated per harmonic within each flank (module
     docstring); the mesh point and line of action, where the tables give them, are carried
-    per torque (the mean over the cycle) and interpolated the same way."""
+    per torque (the mean over the cycle), interpolated the same way (the line of action
+    renormalized) and handed to the model with the excitation."""
 
     torques_nm: np.ndarray  # (T,) increasing; < 0: coast-flank tables
     coefficients: np.ndarray  # (T, H) complex c_h (m)
@@ -136,13 +140,16 @@ class TorqueTables:
 
     def excitation(self, torque_nm: float) -> MeshExcitation:
         """The mesh at ``torque_nm``: c_h and k_bar interpolated (PCHIP) in torque among the
-        tables of its flank."""
+        tables of its flank, with the mesh point and line of action where the flank's tables
+        all give them (the model's mesh vector is then built from them)."""
         rows = self._rows(torque_nm)
         flank = flank_of(torque_nm)
+        where = dict(mesh_point=self.mesh_point(torque_nm),
+                     line_of_action=self.line_of_action(torque_nm))
         if rows.size == 1:
             return MeshExcitation(self.coefficients[rows[0]],
                                   float(self.mean_stiffness[rows[0]]),
-                                  source=self.sources[rows[0]], flank=flank)
+                                  source=self.sources[rows[0]], flank=flank, **where)
         c = (self._interp(rows, torque_nm, self.coefficients.real)
              + 1j * self._interp(rows, torque_nm, self.coefficients.imag))
         k = float(self._interp(rows, torque_nm, self.mean_stiffness))
@@ -152,7 +159,7 @@ class TorqueTables:
         t = self.torques_nm[rows]
         return MeshExcitation(np.asarray(c), k, source=f"{flank}-flank tables at "
                               f"{t[0]:g}..{t[-1]:g} N m, interpolated to {torque_nm:g} N m",
-                              flank=flank)
+                              flank=flank, **where)
 
     def mesh_point(self, torque_nm: float) -> np.ndarray | None:
         """The tables' mean mesh point (m) at ``torque_nm`` (PCHIP), None if not given."""
@@ -169,7 +176,8 @@ class TorqueTables:
         if values is None or np.isnan(values[rows]).any():
             return None
         v = np.asarray(self._interp(rows, torque_nm, values), dtype=float)
-        return v / np.linalg.norm(v) if unit else v
+        # a single table's row is its own (already unit) cycle mean, used as given
+        return v / np.linalg.norm(v) if unit and rows.size > 1 else v
 
 
 def _cycle_mean(table: LteTable, values: np.ndarray | None, unit: bool) -> np.ndarray:

@@ -18,9 +18,12 @@ their units:
   line of action ``line_of_action_x, line_of_action_y, line_of_action_z`` (a unit vector per
   row, to 1e-3: exported cosines are rounded), in the frame of
   :mod:`hypoid_mbs.geometry.pitch_cones` (gear axis Z, pinion axis X, offset along Y), all
-  three of a group or none. They are read, checked and carried with the table (their mean
-  over the cycle, per torque); the linear model keeps the geometry's mean point and line of
-  action.
+  three of a group or none; the line of action is the direction of the mesh force on the
+  gear (as the geometry's n: toward the gear's pitch-line velocity on the drive flank,
+  backwards on the coast flank). The mesh point is the geometry's mean point's counterpart
+  (mm in the file, m inside). Their means over the cycle become, per torque, the point and
+  direction the linear model builds its mesh vector from (lever arms (r x n) . axis about
+  each member's axis: :func:`hypoid_mbs.model.linear_model.linear_model`).
 
 Lines starting with ``#`` are comments. At least 8 data rows, numbers only.
 

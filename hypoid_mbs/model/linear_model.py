@@ -19,6 +19,20 @@ are the drive flank's, as in the multibody models' coast contact: contact proper
 flank is assumed to share (its own are seldom known apart). The flank is an explicit
 choice, not read from the sign of T_L: the multibody models build the drive-flank model at a
 reversed torque too (their coast flank is a second, unilateral contact beside it).
+
+**Mesh point and line of action of a loaded contact.** LTCA tables may give the mesh point
+r_M and the line of action n_M at their load (:mod:`hypoid_mbs.mesh.lte_table`: mm and unit
+cosines in the file, in the frame of :mod:`hypoid_mbs.geometry.hypoid`, n_M the direction of
+the force on the gear, as n and n_c are). ``linear_model(..., mesh_point=r_M,
+line_of_action=n_M)`` builds h from them exactly as the geometry builds it at P
+(``HypoidGeometry.mesh_vector_at``): translational rows the projections of n_M on the member
+frames at P (the DOFs' directions), rotational rows lambda = ((r_M - c) x n_M) . axis about
+each member's axis. Either may be given alone (the other stays P, or the flank's n). The
+rigid-body mode, the input torque and hence F_n_bar = T_L / lambda_g follow those lever arms
+(the kernel of K: a rotation theta_g / theta_p = lambda_p / lambda_g leaves that mesh
+undeformed); k_bar, c and m_e stay as without them. Given P and the flank's n, the model is
+the one without them: bit for bit on the drive flank, to round-off on the coast flank (whose
+chain ratio is then its own lambda_c,p / lambda_c,g, equal to the drive's to 1e-12).
 """
 
 from __future__ import annotations
@@ -68,6 +82,8 @@ class LinearModel:
     elastic_omega2: np.ndarray | None = None  # (9,) ascending
     elastic_shapes: np.ndarray | None = None  # (10, 9) mass-normalized
     flank: str = "drive"  # the flank the mesh vector belongs to (module docstring)
+    mesh_point: np.ndarray | None = None  # r_M (m) h is built at; None: the mean point P
+    line_of_action: np.ndarray | None = None  # n_M h is built from; None: the flank's n
 
     @property
     def static_mesh_force(self) -> float:
@@ -176,13 +192,57 @@ def check_flank(flank: str, load_torque: float) -> str:
     return flank
 
 
-def linear_model(scenario: Scenario, flank: str = "drive") -> LinearModel:
+UNIT_TOLERANCE = 1e-9  # |n_M| = 1: a given line of action is used as given, not rescaled
+
+
+def _vector(field: str, value, unit: bool) -> np.ndarray:
+    v = np.asarray(value, dtype=float)
+    if v.shape != (3,) or not np.all(np.isfinite(v)) or (
+            unit and not abs(float(np.linalg.norm(v)) - 1.0) <= UNIT_TOLERANCE):
+        raise HypoidInputError(field, np.asarray(value).tolist(),
+                               "three finite components (x, y, z) in the geometry's frame"
+                               + (f", a unit vector (length 1 +- {UNIT_TOLERANCE:g})"
+                                  if unit else ", m"))
+    return v
+
+
+def loaded_mesh_vector(geometry: HypoidGeometry, flank: str, mesh_point=None,
+                       line_of_action=None) -> np.ndarray:
+    """h of ``flank`` at the mesh point and line of action of a loaded contact (module
+    docstring); both None: the geometry's h (drive) or h_c (coast) itself. The lever arms
+    must have the flank's sign (lambda_p, lambda_g > 0 on drive, < 0 on coast): a line of
+    action pointing the other way would turn the gear against the load it carries."""
+    coast = flank == "coast"
+    if mesh_point is None and line_of_action is None:
+        return geometry.coast_mesh_vector if coast else geometry.mesh_vector
+    n = (_vector("line_of_action", line_of_action, True) if line_of_action is not None
+         else geometry.coast_line_of_action if coast else geometry.line_of_action)
+    point = None if mesh_point is None else _vector("mesh_point", mesh_point, False)
+    h = geometry.mesh_vector_at(n, point)
+    lam_p, lam_g = h[TP], -h[TG]
+    sign = -1.0 if coast else 1.0
+    if not (sign * lam_p > 0.0 and sign * lam_g > 0.0):
+        raise HypoidInputError(
+            "mesh_point, line_of_action", f"{np.ravel(mesh_point).tolist()}, "
+            f"{np.ravel(line_of_action).tolist()}",
+            f"a mesh point and line of action (force on the gear) whose lever arms have the "
+            f"{flank} flank's sign, lambda_p, lambda_g {'< 0' if coast else '> 0'} (they "
+            f"give lambda_p = {1e3 * lam_p:.6g} mm, lambda_g = {1e3 * lam_g:.6g} mm)")
+    return h
+
+
+def linear_model(scenario: Scenario, flank: str = "drive", *, mesh_point=None,
+                 line_of_action=None) -> LinearModel:
     """Assemble the model linearized about the mean mesh stiffness (K = Ks + k_bar h h^T) and
-    its static state under T_L, on the drive flank or the coast flank (module docstring)."""
+    its static state under T_L, on the drive flank or the coast flank, with h at the
+    ``mesh_point`` (m) and ``line_of_action`` (unit) of a loaded contact where given (module
+    docstring)."""
     check_flank(flank, scenario.load.load_torque)
     geo = hypoid_geometry(scenario)
-    coast = flank == "coast"
-    h = geo.coast_mesh_vector if coast else geo.mesh_vector
+    h = loaded_mesh_vector(geo, flank, mesh_point, line_of_action)
+    loaded = mesh_point is not None or line_of_action is not None
+    # the chain's lever arms: the geometry's (both flanks conjugate at P), or h's own
+    lam_p, lam_g = (float(h[TP]), float(-h[TG])) if loaded else (geo.lambda_p, geo.lambda_g)
     M = mass_matrix(scenario)
     Ks, Cs = structural_matrices(scenario)
     k_bar = scenario.stiffness.mesh_mean
@@ -190,7 +250,7 @@ def linear_model(scenario: Scenario, flank: str = "drive") -> LinearModel:
     c_mesh = 2 * scenario.damping.mesh_ratio * math.sqrt(k_bar * m_e)
     K = Ks + k_bar * np.outer(h, h)
     C = Cs + c_mesh * np.outer(h, h)
-    phi0 = rigid_body_mode(geo, M)
+    phi0 = chain_rotation(lam_p, lam_g, M)  # rigid_body_mode(geo, M) without a loaded point
     # Before any solve: a model whose frequencies span beyond what double precision resolves
     # (e.g. a mesh stiffness of 5e-324 N/m) is an input error naming the keys, not a
     # LinAlgError in the static solve.
@@ -202,9 +262,12 @@ def linear_model(scenario: Scenario, flank: str = "drive") -> LinearModel:
     t_load = scenario.load.load_torque
     # The chain's kinematic ratio (phi_0): F0 must not work on the rigid-body mode. Both
     # flanks are conjugate at P (lambda_c,p / lambda_c,g = lambda_p / lambda_g = z1/z2).
-    t_in = t_load * geo.lambda_p / geo.lambda_g
+    t_in = t_load * lam_p / lam_g
     F0 = np.zeros(10)
     F0[TM], F0[TL] = t_in, -t_load  # drive torque on the input, load torque against the output
     X_bar = solve_on_elastic_subspace(K, M, phi0, F0)
     return LinearModel(scenario, geo, M, Ks, K, Cs, C, h, k_bar, c_mesh, m_e, phi0, F0, X_bar,
-                       t_in, DOF_NAMES, w2, phi_e, flank)
+                       t_in, DOF_NAMES, w2, phi_e, flank,
+                       None if mesh_point is None else np.array(mesh_point, dtype=float),
+                       None if line_of_action is None else np.array(line_of_action,
+                                                                     dtype=float))

@@ -89,7 +89,9 @@ def mesh_dynamics(scenario: Scenario, excitation=None) -> MeshDynamics:
     ``.mean_stiffness``; default :func:`mesh_excitation` of the scenario. If its mean
     stiffness differs from the scenario's, the model is built with the excitation's (one mesh
     for all: e.g. a tooth-pair LTE comes with its own mean stiffness). The model is built on
-    the excitation's ``flank`` ("drive" unless it says "coast": the mesh of a reversed load).
+    the excitation's ``flank`` ("drive" unless it says "coast": the mesh of a reversed load),
+    with its mesh vector at the excitation's ``mesh_point`` and ``line_of_action`` where it
+    gives them (an LTCA table's, :func:`~hypoid_mbs.model.linear_model.linear_model`).
     """
     if excitation is None:
         excitation = mesh_excitation(scenario)
@@ -98,7 +100,9 @@ def mesh_dynamics(scenario: Scenario, excitation=None) -> MeshDynamics:
     st = scenario.stiffness
     if abs(k_bar - st.mesh_mean) > STIFFNESS_MATCH * st.mesh_mean:
         scenario = scenario.replace(stiffness=dataclasses.replace(st, mesh_mean=k_bar))
-    model = linear_model(scenario, getattr(excitation, "flank", "drive"))
+    model = linear_model(scenario, getattr(excitation, "flank", "drive"),
+                         mesh_point=getattr(excitation, "mesh_point", None),
+                         line_of_action=getattr(excitation, "line_of_action", None))
     modes = complex_modes(model.M, model.K, model.C, elastic_modes(model))
     dofs = PINION_TRANSLATIONS + GEAR_TRANSLATIONS
     outputs = np.vstack([model.mesh_vector, np.eye(10)[list(dofs)]])

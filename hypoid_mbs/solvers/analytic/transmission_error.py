@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from hypoid_mbs.model.linear_model import TG
 from hypoid_mbs.model.mesh_dynamics import MeshDynamics
 from hypoid_mbs.parameters.scenario import Scenario
 from hypoid_mbs.results.transmission_error import TransmissionErrorSpectrum
@@ -47,5 +48,7 @@ def transmission_error(scenario: Scenario, speeds_rpm=None, *, excitation=None,
                       else (np.empty(0), np.empty((0, 3 * h))))
     return TransmissionErrorSpectrum(
         speeds_rpm=n, harmonics=md.harmonics, phasors=D, lte_coefficients=md.coefficients,
-        lambda_g=float(md.model.geometry.lambda_g), teeth_pinion=md.teeth_pinion,
+        # the rotation radius of the flank (and mesh point) the model meshes on: |h_g| is
+        # lambda_g on the drive flank, |lambda_c,g| on the coast flank
+        lambda_g=abs(float(md.model.mesh_vector[TG])), teeth_pinion=md.teeth_pinion,
         resonance_speeds_rpm=extra_n, resonance_phasors=extra[:, h:2 * h] + 1j * extra[:, 2 * h:])
