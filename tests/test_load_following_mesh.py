@@ -64,12 +64,26 @@ def loaded(seed):
     return _tables(seed, LOADED_TORQUES, LOADED_LTE, LOADED_STIFFNESS)
 
 
+@pytest.fixture(scope="module")
+def flat_geometry(seed, flat):
+    """``flat`` with the geometry's own mesh point and normals (n on drive rows, n_c on coast
+    rows) in every table: the mesh vectors are rebuilt from them each step by the same
+    function from the same floats."""
+    geo = hm.hypoid_geometry(seed)
+    lines = [geo.coast_line_of_action if t < 0 else geo.line_of_action for t in flat.torques_nm]
+    return dataclasses.replace(flat, mesh_points=np.tile(geo.mean_point, (len(lines), 1)),
+                               lines_of_action=np.array(lines))
+
+
+@pytest.mark.parametrize("table", ["flat", "flat_geometry"])
 @pytest.mark.parametrize(("profile", "backlash_um"), [
     (TorqueProfile((0.0,), (1500.0,)), None),
     (TorqueProfile.ramp(1000.0, 2000.0, 0.04, t_start=0.01), None),
     (REVERSAL, BACKLASH_UM)],  # the two-flank connector, Newton to its tolerance
     ids=["steady", "ramp", "reversal"])
-def test_torque_independent_table_is_the_fixed_mesh(seed, flat, profile, backlash_um):
+def test_torque_independent_table_is_the_fixed_mesh(seed, request, table, profile,
+                                                    backlash_um):
+    flat = request.getfixturevalue(table)
     fixed = simulate_load_change(seed, SPEED, profile, settle_time_s=0.02,
                                  backlash_um=backlash_um)
     follow = simulate_load_change(seed, SPEED, profile, settle_time_s=0.02, mesh="tables",

@@ -176,8 +176,19 @@ class TorqueTables:
         if values is None or np.isnan(values[rows]).any():
             return None
         v = np.asarray(self._interp(rows, torque_nm, values), dtype=float)
-        # a single table's row is its own (already unit) cycle mean, used as given
-        return v / np.linalg.norm(v) if unit and rows.size > 1 else v
+        return unit_vector(v) if unit else v
+
+
+UNIT_ROUND_OFF = 8 * np.finfo(float).eps
+
+
+def unit_vector(v) -> np.ndarray:
+    """v / |v|, or v itself where |v| = 1 to round-off: a tabulated unit vector (or PCHIP's
+    exact reproduction of it) is used as given, so a table holding the geometry's n gives the
+    geometry's model bit for bit; rescaling by 1 +- 1 ulp would change only round-off."""
+    v = np.asarray(v, dtype=float)
+    norm = float(np.linalg.norm(v))
+    return v if abs(norm - 1.0) <= UNIT_ROUND_OFF else v / norm
 
 
 def _cycle_mean(table: LteTable, values: np.ndarray | None, unit: bool) -> np.ndarray:
@@ -185,7 +196,7 @@ def _cycle_mean(table: LteTable, values: np.ndarray | None, unit: bool) -> np.nd
     if values is None:
         return np.full(3, np.nan)
     v = values.mean(axis=0)
-    return v / np.linalg.norm(v) if unit else v
+    return unit_vector(v) if unit else v
 
 
 def torque_tables(tables: Mapping[float, str | Path] | str | Path, teeth_pinion: int,

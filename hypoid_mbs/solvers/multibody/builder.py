@@ -327,15 +327,20 @@ def build_multibody(model: LinearModel, profile: SpeedProfile,
     # rigid-body mesh phase, the input and output rotations).
     mesh_members = (("pinion", "gear") if options.mesh_phase == "pinion" else MEMBERS)
     h = model.mesh_vector
-    n_vec = geo.line_of_action
-    h_local = np.zeros(6 * len(mesh_members))
-    weights = np.zeros_like(h_local)
+    # the line of action h was built from (an LTCA table's, linear_model), else the flank's
+    n_vec = geo.line_of_action if model.line_of_action is None else model.line_of_action
+    weights = np.zeros(6 * len(mesh_members))
     ip, ig = 6 * mesh_members.index("pinion"), 6 * mesh_members.index("gear")
-    h_local[ip:ip + 3], h_local[ip + 3] = n_vec, h[TP]
-    h_local[ig:ig + 3], h_local[ig + 5] = -n_vec, h[TG]
-    hc_local = np.zeros_like(h_local)  # the coast flank's, likewise (n_c, h_c)
-    hc_local[ip:ip + 3], hc_local[ip + 3] = geo.coast_line_of_action, h_c[TP]
-    hc_local[ig:ig + 3], hc_local[ig + 5] = -geo.coast_line_of_action, h_c[TG]
+
+    def local(h_row: np.ndarray, n: np.ndarray) -> np.ndarray:
+        """A mesh vector over the mesh object's node coordinates: n on the pinion's global
+        translations, -n on the gear's, the lever arms on their spins."""
+        out = np.zeros_like(weights)
+        out[ip:ip + 3], out[ip + 3] = n, h_row[TP]
+        out[ig:ig + 3], out[ig + 5] = -n, h_row[TG]
+        return out
+    h_local = local(h, n_vec)
+    hc_local = local(h_c, geo.coast_line_of_action)  # the coast flank's, likewise
     row = np.eye(10)[TP] if options.mesh_phase == "pinion" else design_mean_weights(model)
     system.phase_row = row
     system.mesh_local = h_local
@@ -360,9 +365,13 @@ def build_multibody(model: LinearModel, profile: SpeedProfile,
         if force_law is not None or getattr(force, "retune", None) is None:
             raise HypoidInputError("mesh", "tables", "the Fourier/table mesh law (a replaced "
                                    "force law cannot follow LTCA tables)")
+        def retarget(h_new, n_new, hc_new, nc_new, q):
+            system.mesh_local = h_local_new = local(h_new, n_new)
+            return force.retarget(h_local_new, local(hc_new, nc_new), q)
         follower = LoadFollowingMesh(
             law, options.load_following, force.retune, force,
-            [system.ode2_index[mb] + i for mb in mesh_members for i in range(6)], ig + 5)
+            [system.ode2_index[mb] + i for mb in mesh_members for i in range(6)], ig + 5,
+            retarget, geo, (h, n_vec, h_c, geo.coast_line_of_action))
         system.law = follower
         mbs.SetPreStepUserFunction(follower.pre_step)
     return system

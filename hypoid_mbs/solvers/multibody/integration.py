@@ -284,7 +284,9 @@ def _first_bad(system: MultibodySystem, t: np.ndarray, X: np.ndarray, V: np.ndar
     ``moved``: :func:`_locked_motion` of the samples."""
     with np.errstate(invalid="ignore", over="ignore"):
         finite = np.all(np.isfinite(X), axis=1) & np.all(np.isfinite(V), axis=1)
-        delta = X @ system.model.mesh_vector
+        # a mesh following LTCA tables' geometry gives its own (load_following_mesh)
+        moving = getattr(system.law, "deflection", lambda t, X: None)(t, X)
+        delta = X @ system.model.mesh_vector if moving is None else moving
         w, w_ref = V[:, TP], system.profile.omega_array(t)
         tol = SPEED_TOLERANCE * np.abs(w_ref) + 100 * 2 * math.pi / 60
         checks = ((~finite, "non-finite state (NaN/inf)"),

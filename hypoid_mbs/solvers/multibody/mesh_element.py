@@ -8,8 +8,16 @@ scalars, not numpy), and the common linear case is unrolled (:func:`_fast_linear
 Each returned force function carries ``retune(re, im, k_bar, c)`` (None where the law cannot
 be retuned): a load-following mesh (:mod:`load_following_mesh`) calls it once per step, before
 the step, to set the LTE harmonics, k_bar and c interpolated at the mesh load; it rebinds the
-closure's cells, so the per-call code of a fixed mesh is unchanged.
+closure's cells, so the per-call code of a fixed mesh is unchanged. Likewise
+``retarget(h_local, hc_local, q)`` sets new mesh vectors (the mesh point and line of action
+of LTCA tables at the mesh load) at the state q between two steps: force and Jacobian then use
+them, the Jacobian's k h h^T with the current h. The deflection stays continuous there: it is
+the integral of the contact's relative normal velocity, delta' = h(t) . q', so a new h adds
+the offset (h_old - h_new) . q of that instant (delta = h . q + delta_0). Without it, a lever
+arm changed by d lambda would jump delta by d lambda times the spin angle (tens of radians into
+a run). ``retarget`` returns the offsets (delta_0, delta_c,0) now in effect.
 """
+
 
 from __future__ import annotations
 
@@ -18,6 +26,11 @@ import math
 import numpy as np
 
 from hypoid_mbs.solvers.multibody.mesh_force import MeshForceLaw
+
+
+def _offset(old: np.ndarray, new: np.ndarray, q) -> float:
+    """(h_old - h_new) . q: what keeps h . q + delta_0 continuous when h changes."""
+    return float(sum((o - n) * x for o, n, x in zip(old, new, q, strict=True) if o != n))
 
 
 def mesh_user_functions(law: MeshForceLaw, h_local: np.ndarray, phase_weights: np.ndarray,
@@ -41,8 +54,19 @@ def mesh_user_functions(law: MeshForceLaw, h_local: np.ndarray, phase_weights: n
     hh = np.outer(h_local, h_local)
     zero = [0.0] * n
 
+    h_now, d0 = np.array(h_local, dtype=float), 0.0
+
+    def retarget(h_new: np.ndarray, hc_new, q) -> tuple[float, float]:
+        nonlocal h_terms, hh, h_now, d0
+        d0 += _offset(h_now, h_new, q)
+        h_now = np.array(h_new, dtype=float)
+        h_terms = [(i, float(h_new[i])) for i in range(n) if h_new[i] != 0.0]
+        hh = np.outer(h_new, h_new)
+        return d0, 0.0
+
     def state(q, q_t):
-        delta = delta_t = phi = phi_t = 0.0
+        delta_t = phi = phi_t = 0.0
+        delta = d0
         for i, hi in h_terms:
             delta += hi * q[i]
             delta_t += hi * q_t[i]
@@ -67,6 +91,7 @@ def mesh_user_functions(law: MeshForceLaw, h_local: np.ndarray, phase_weights: n
         return (f_ode2 * k + f_ode2_t * c) * hh
 
     force.retune = getattr(force_of, "retune", None)
+    force.retarget = retarget
     return force, jacobian
 
 
@@ -75,14 +100,28 @@ def _two_flank_mesh(drive_of, coast_of, h_local: np.ndarray, hc_local: np.ndarra
     """The mesh user functions with both flanks (backlash): each flank's force acts along its
     own mesh vector, f = -F_d h - F_c h_c; Jacobian k_d h h^T + k_c h_c h_c^T (and c)."""
     n = len(h_local)
-    h_terms = [(i, float(h_local[i]), float(hc_local[i])) for i in range(n)
-               if h_local[i] != 0.0 or hc_local[i] != 0.0]
     p_terms = [(i, z_p * float(phase_weights[i])) for i in range(n) if phase_weights[i] != 0.0]
-    hh = np.outer(h_local, h_local)
-    hc = np.outer(hc_local, hc_local)
+
+    def vectors(h_new: np.ndarray, hc_new: np.ndarray) -> None:
+        nonlocal h_terms, hh, hc, h_now, hc_now
+        h_now, hc_now = np.array(h_new, dtype=float), np.array(hc_new, dtype=float)
+        h_terms = [(i, float(h_new[i]), float(hc_new[i])) for i in range(n)
+                   if h_new[i] != 0.0 or hc_new[i] != 0.0]
+        hh = np.outer(h_new, h_new)
+        hc = np.outer(hc_new, hc_new)
+    h_terms, hh, hc, h_now, hc_now, d0, dc0 = [], None, None, None, None, 0.0, 0.0
+    vectors(h_local, hc_local)
+
+    def retarget(h_new: np.ndarray, hc_new: np.ndarray, q) -> tuple[float, float]:
+        nonlocal d0, dc0
+        d0 += _offset(h_now, h_new, q)
+        dc0 += _offset(hc_now, hc_new, q)
+        vectors(h_new, hc_new)
+        return d0, dc0
 
     def state(q, q_t):
-        d = d_t = dc = dc_t = phi = phi_t = 0.0
+        d_t = dc_t = phi = phi_t = 0.0
+        d, dc = d0, dc0
         for i, hi, ci in h_terms:
             d += hi * q[i]
             d_t += hi * q_t[i]
@@ -109,6 +148,7 @@ def _two_flank_mesh(drive_of, coast_of, h_local: np.ndarray, hc_local: np.ndarra
         coast_of.retune(re_new, im_new, k_new, c_new)
     force.retune = (retune if getattr(drive_of, "retune", None)
                     and getattr(coast_of, "retune", None) else None)
+    force.retarget = retarget
     return force, jacobian
 
 
@@ -162,7 +202,7 @@ def _fast_linear_mesh(law: MeshForceLaw, h_local: np.ndarray, phase_weights: np.
                 cn, sn = cn * c1 - sn * s1, sn * c1 + cn * s1  # cos, sin of order * phi
                 e += an * cn - bn * sn
                 de -= order * (an * sn + bn * cn)
-        delta = (h0 * q[0] + h1 * q[1] + h2 * q[2] + h3 * q[3] + h6 * q[6] + h7 * q[7]
+        delta = (d0 + h0 * q[0] + h1 * q[1] + h2 * q[2] + h3 * q[3] + h6 * q[6] + h7 * q[7]
                  + h8 * q[8] + h11 * q[11])
         delta_t = (h0 * q_t[0] + h1 * q_t[1] + h2 * q_t[2] + h3 * q_t[3] + h6 * q_t[6]
                    + h7 * q_t[7] + h8 * q_t[8] + h11 * q_t[11])
@@ -191,5 +231,24 @@ def _fast_linear_mesh(law: MeshForceLaw, h_local: np.ndarray, phase_weights: np.
         if higher:
             higher = [(order, a_new[order], b_new[order]) for order in range(4, top + 1)]
         k, c = k_new, c_new
+
+    d0 = 0.0  # delta_0 (module docstring); 0.0 + x is x: the fixed mesh's floats
+
+    def retarget(h_new: np.ndarray, hc_new, q) -> tuple[float, float]:
+        """A new mesh vector (the same non-zero pattern: n on the translations, the lever
+        arms on the spins) between steps; ``force`` and ``jacobian`` read the rebound cells."""
+        nonlocal h0, h1, h2, h3, h6, h7, h8, h11, hh, d0
+        d0 += _offset(current_h(), h_new, q)
+        h0, h1, h2, h3, h6, h7, h8, h11 = (float(h_new[i]) for i in (0, 1, 2, 3, 6, 7, 8, 11))
+        hh = np.outer(h_new, h_new)
+        return d0, 0.0
+
+    def current_h() -> list[float]:  # the current h over the 12 coordinates
+        h = [0.0] * 12
+        for i, v in zip((0, 1, 2, 3, 6, 7, 8, 11), (h0, h1, h2, h3, h6, h7, h8, h11),
+                        strict=True):
+            h[i] = v
+        return h
     force.retune = retune
+    force.retarget = retarget
     return force, jacobian

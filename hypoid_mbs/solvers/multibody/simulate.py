@@ -61,6 +61,7 @@ from hypoid_mbs.solvers.multibody.load_following_mesh import (
     LoadFollowing,
     LoadFollowingMesh,
     MeshLoadTable,
+    mesh_paths,
 )
 
 SETTLE_RESIDUAL = 1e-3  # steady runs: start transient left at the window
@@ -131,11 +132,21 @@ def _common(system: MultibodySystem, raw: RawRun, kind: str, evaluated: np.ndarr
     h = model.mesh_vector
     z_p = model.scenario.gear_set.teeth_pinion
     X, V = raw.dofs, raw.velocities
-    delta = X @ h
     w = system.phase_row
     h_c = model.geometry.coast_mesh_vector
     phi = z_p * (X @ w)
-    args = (delta, V @ h, phi, z_p * (V @ w), X @ h_c, V @ h_c)
+    moving = law.vectors(raw.t) if isinstance(law, LoadFollowingMesh) else None
+    if moving is not None and np.all(moving[0] == h) and np.all(moving[1] == h_c) and not (
+            moving[2].any() or moving[3].any()):
+        moving = None  # the vectors never moved from the model's: its arithmetic exactly
+    if moving is None:
+        delta = X @ h
+        args = (delta, V @ h, phi, z_p * (V @ w), X @ h_c, V @ h_c)
+    else:  # each sample with the mesh vectors its step ran with (load_following_mesh)
+        H, H_c, d0, dc0 = moving
+        delta = np.einsum("ij,ij->i", X, H) + d0
+        args = (delta, np.einsum("ij,ij->i", V, H), phi, z_p * (V @ w),
+                np.einsum("ij,ij->i", X, H_c) + dc0, np.einsum("ij,ij->i", V, H_c))
     if isinstance(law, LoadFollowingMesh):  # each sample with the coefficients it ran with
         fn, contact = law.law.force(*args, mesh=law.mesh_arrays(raw.t, phi))
     else:
@@ -487,7 +498,8 @@ def simulate_load_change(scenario: Scenario, speed_rpm: float, load: TorqueProfi
             t_lo, t_hi = min(t_lo, *load.torques_nm), max(t_hi, *load.torques_nm)
         options = dataclasses.replace(options, load_following=LoadFollowing(
             MeshLoadTable.from_tables(tables, t_lo, t_hi),
-            max(1, round(1.0 / (f_m * dt))), load.initial))
+            max(1, round(1.0 / (f_m * dt))), load.initial,
+            *mesh_paths(tables, md.model.geometry, t_lo, t_hi)))
     system = _build(md, SpeedProfile.constant(n), options, excitation)
     raw = integrate(system, end, dt, progress, integrator)
     fields = _common(system, raw, "load_change", np.ones(raw.t.size, bool))
@@ -495,6 +507,7 @@ def simulate_load_change(scenario: Scenario, speed_rpm: float, load: TorqueProfi
     torque = load.torque_array(t)
     geo = md.model.geometry
     lever = {True: abs(geo.lambda_g), False: abs(geo.coast_mesh_vector[TG])}
+    moving = (system.law.vectors(t) if isinstance(system.law, LoadFollowingMesh) else None)
     phi = md.teeth_pinion * (raw.dofs @ design_mean_weights(md.model))
     cycle = np.floor((phi - phi[0]) / (2 * math.pi)).astype(int)
     starts = np.flatnonzero(np.diff(cycle, prepend=cycle[0] - 1))[:-1]  # complete cycles
@@ -508,7 +521,9 @@ def simulate_load_change(scenario: Scenario, speed_rpm: float, load: TorqueProfi
         times.append(float(t[mid]))
         torques.append(q)
         speeds.append(float(np.mean(fields["speed_rpm"][a:b])))
-        kv.append(float(np.max(carried)) / (abs(q) / lever[q > 0]))
+        arm = (lever[q > 0] if moving is None  # the carrying flank's arm in that cycle
+               else abs(float(moving[0 if q > 0 else 1][mid, TG])))
+        kv.append(float(np.max(carried)) / (abs(q) / arm))
     gaps = _separations(t, state)
     following = {}
     if isinstance(system.law, LoadFollowingMesh):
