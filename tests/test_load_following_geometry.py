@@ -108,15 +108,19 @@ def test_a_table_normal_against_the_flank_is_refused(seed, geo, turning):
 
 def test_constant_torque_mean_force_is_the_torque_over_the_shifted_arm(seed, geo, turning):
     torque = 1500.0
+    # the linear (rigid-body) mesh phase: with the pinion's own angle the phase modulation
+    # adds a second-order mean force of ~1e-6 F_n_bar (the fixed mesh's too, measured), which
+    # is not statics; the start transient is below 2e-7 after 0.3 s (measured 3e-5 at 0.15 s)
     run = simulate_load_change(seed, SPEED, TorqueProfile((0.0,), (torque,)),
-                               settle_time_s=0.3, mesh="tables", tables=turning)
+                               settle_time_s=0.3, mesh="tables", tables=turning,
+                               mesh_phase="rigid")
     # the arm of the tables' line of action through their mesh point at 1500 N m, by hand
     r, n = turning.mesh_point(torque), turning.line_of_action(torque)
     lam_g = r[0] * n[1] - r[1] * n[0]  # (r x n) . Z, gear axis through the origin
     assert abs(lam_g / geo.lambda_g - 1.0) > 5e-3  # far from the geometry's arm
-    # whole mesh cycles of the last 0.1 s (the start transient decayed by then)
+    # whole mesh cycles of the last 0.05 s: their mean holds no mesh harmonic
     n_cycle = round(1.0 / (seed.gear_set.teeth_pinion * SPEED / 60.0 * run.time_step))
-    tail = run.mesh_force[-(n_cycle * (round(0.1 / run.time_step) // n_cycle)):]
+    tail = run.mesh_force[-(n_cycle * (round(0.05 / run.time_step) // n_cycle)):]
     assert np.mean(tail) == pytest.approx(torque / lam_g, rel=1e-6)
 
 
