@@ -223,8 +223,9 @@ def loaded_mesh_vector(geometry: HypoidGeometry, flank: str, mesh_point=None,
     sign = -1.0 if coast else 1.0
     if not (sign * lam_p > 0.0 and sign * lam_g > 0.0):
         raise HypoidInputError(
-            "mesh_point, line_of_action", f"{np.ravel(mesh_point).tolist()}, "
-            f"{np.ravel(line_of_action).tolist()}",
+            "mesh_point, line_of_action",
+            ", ".join("the flank's own" if v is None else str(np.ravel(v).tolist())
+                      for v in (mesh_point, line_of_action)),
             f"a mesh point and line of action (force on the gear) whose lever arms have the "
             f"{flank} flank's sign, lambda_p, lambda_g {'< 0' if coast else '> 0'} (they "
             f"give lambda_p = {1e3 * lam_p:.6g} mm, lambda_g = {1e3 * lam_g:.6g} mm)")
