@@ -1,5 +1,6 @@
-"""A mesh connector that follows the load: LTE harmonics, k_bar and c read from LTCA tables at
-the mesh's own cycle-mean torque, once per time step.
+"""A mesh connector that follows the load: LTE harmonics, k_bar, c and (where the tables give
+them) the mesh vector read from LTCA tables at the mesh's own cycle-mean torque, once per
+time step.
 
 Which load
 ----------
@@ -54,7 +55,8 @@ flank, as ``TorqueTables.excitation`` takes them), the flank's mesh vector follo
 r and n are interpolated per component by the flank's own PCHIP (:class:`MeshPath`), n
 renormalized, at the same T_hat, and h (or h_c) is rebuilt from them by the geometry's own
 ``mesh_vector_at`` (lever arms (r x n) . axis, translational rows n), the one function the
-linear model uses. The connector's force -F h and its Jacobian k h h^T, c h h^T take the new h
+linear model uses (at the start; per step its formula on floats, :class:`FloatMeshVector`,
+equal to round-off). The connector's force -F h and its Jacobian k h h^T, c h h^T take the new h
 from the next step on (``retarget`` rebinds the user functions' cells; a step's equations stay
 those of a fixed mesh). Each flank reads its own tables: across the float band the drive
 vector is held at the drive side's innermost row, the coast vector at the coast side's, so
