@@ -81,8 +81,9 @@ def test_geometry_s_own_point_and_normal_give_the_same_model(seed):
 
 
 def test_flat_tables_at_the_geometry_s_mesh_give_the_map_without_them(seed):
-    """Tables with the geometry's point and normal on every row: the same Kv map as without
-    them to round-off (the interpolated, renormalized normal differs from n by ~1 ulp)."""
+    """Tables with the geometry's point and normal on every row: the same map as without them,
+    bit for bit on drive (PCHIP reproduces constant rows exactly, and a unit vector is used as
+    given), to round-off on coast (its chain ratio, first test)."""
     geo = hm.hypoid_geometry(seed)
     ex = mesh_excitation(seed)
     torques = np.array([-2000.0, -500.0, 800.0, 2500.0])
@@ -95,8 +96,9 @@ def test_flat_tables_at_the_geometry_s_mesh_give_the_map_without_them(seed):
     at = [-1200.0, 1500.0]
     a = operating_map(seed, at, SPEEDS, mesh="tables", tables=with_mesh)
     b = operating_map(seed, at, SPEEDS, mesh="tables", tables=TorqueTables(**base))
-    np.testing.assert_allclose(a.kv, b.kv, rtol=1e-9)
-    np.testing.assert_allclose(a.static_mesh_force, b.static_mesh_force, rtol=1e-12)
+    assert np.array_equal(a.kv[1], b.kv[1]) and a.static_mesh_force[1] == b.static_mesh_force[1]
+    np.testing.assert_allclose(a.kv[0], b.kv[0], rtol=1e-9)
+    np.testing.assert_allclose(a.static_mesh_force[0], b.static_mesh_force[0], rtol=1e-12)
 
 
 @pytest.mark.parametrize("flank", ["drive", "coast"])
