@@ -12,8 +12,9 @@ it would for an LTE that does not depend on the load).
 
 Negative torques load the coast flank (the load drives the gear backwards, as on overrun):
 the model is rebuilt on the coast flank's own line of action (its larger pressure angle,
-F̄n = T_L over the coast lever arm λ_c,g) and the tooth pairs mesh on the teeth's other side. The two flanks are
-contoured apart; the float band around T_L = 0 (no flank loaded) is not computed.
+F̄n = T_L over the coast lever arm λ_c,g) and the tooth pairs mesh on the teeth's other
+side. The two flanks are contoured apart; the float band around T_L = 0 (no flank loaded) is
+not computed.
 """
 
 # %%
