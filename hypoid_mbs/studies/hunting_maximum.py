@@ -8,24 +8,50 @@ L/z2):
 
     f(x) = a(x mod z1) + b(x mod z2).
 
-Sampled T times per mesh cycle, a needs z1 T samples and b z2 T (two small inverse real FFTs,
-exact: the same trigonometric sums) where f over the whole cycle needs L T; sample n of f is
-a[n mod z1 T] + b[n mod z2 T]. The best sample is then found without forming all L T of them:
-at the phase k in the mesh cycle, max_q f(q + k/T) <= max_i a(i + k/T) + max_j b(j + k/T)
-(U_k), with equality for coprime tooth counts (by the Chinese remainder theorem mesh cycle q
-takes every pair (q mod z1, q mod z2) once), so only the phases k whose U_k reaches the best
-sample less the grid's error bound are looked at, and there only the pairs of pinion and gear
-samples that can reach it. As in
-:func:`hypoid_mbs.studies.tolerance.series_maximum`, every sampled crest within the error
-bound 1/8 spacing^2 max|f''| of the best sample may hold the maximum. A crest is dropped
-when its ceiling - the vertex of the parabola through it and its neighbours plus the
-Lagrange remainder max|f'''| spacing^3 / (9 sqrt 3) of that parabola - stays below the best
-sample, or below the refined maximum of its row's highest crest, which is refined first. The
-others are refined by Newton steps on f' = 0 from the vertex (f, f', f'' of each part from
-its own few orders), so the result is the same maximum to round-off. T = 32 samples per
-mesh cycle (~11 per period of the third mesh harmonic) was the fastest of 16, 24, 32, 40 and
-48 for the seed's draws (alternated runs, CPU time): fewer samples leave more crests to
-refine, more cost FFT time.
+**Samples.** Sampled T times per mesh cycle, a needs z1 T samples and b z2 T (two small
+inverse real FFTs, exact: the same trigonometric sums) where f over the whole cycle needs L T;
+sample n of f is a[n mod z1 T] + b[n mod z2 T]. At the phase k in the mesh cycle,
+max_q f(q + k/T) <= max_i a(i + k/T) + max_j b(j + k/T) (U_k), with equality for coprime tooth
+counts (by the Chinese remainder theorem mesh cycle q takes every pair (q mod z1, q mod z2)
+once). The best sample is U's maximum (coprime) or the best of the L samples at U's best
+phase.
+
+**Bounds** (M_p = sum |P_m| omega_m^p >= max |f^(p)|, omega_m the order's angular frequency
+per mesh cycle; h = 1/T):
+
+- between two samples f stays below the higher one plus M_2 h^2/8 (the linear
+  interpolant's error), so a sample below the best known value less that bound has no
+  higher point beside it;
+- around a sampled crest n (f_n >= f_{n+-1}), f on [x_{n-1}, x_{n+1}] stays below the
+  maximum of the quartic through f_{n-2} .. f_{n+2} plus its interpolation remainder
+  M_5 h^5 max_{|u|<=1} |u (u^2 - 1)(u^2 - 4)| / 5! (the crest's **ceiling**; the quartic's
+  maximum is bounded above by its concavity, or by the sum of its coefficients' sizes where
+  it is not concave);
+- a refined crest (below) is its local maximum to within ACCURACY sum |P_m|, certified.
+
+**Search.** In each chunk of rows the best sample's crest (the lead) is refined first; its
+value then sets the threshold: only the samples within M_2 h^2/8 of it are looked at (the
+phases whose U_k reaches it, and there only the pairs of pinion and gear samples that can),
+only those that are sampled crests, and of those only the ones whose ceiling reaches the
+lead's value. They are refined after all chunks, each row's highest ceiling first, and the
+rest only if their ceiling still reaches the row's best refined value. Every pruning compares
+an upper bound with a value some point of f reaches, with the margin ACCURACY sum |P_m|; the
+result is the same maximum as an exhaustive refinement of every sampled crest, to round-off.
+
+**Refinement** (:func:`_refine`): f, f', f'', f''' of both parts at the quartic's vertex
+(each part from its own few orders), the cubic Taylor polynomial c(t) about it and its
+maximum t_c. With delta = -f'/f'' and R = 2 |delta|: if 2 M_3 |delta| < -f'', f' is monotone on
+|t| <= R and changes sign there (the crest lies within R), c is concave there with curvature
+below -kappa = f'' + |f'''| R, and by Taylor's theorem
+
+    c(t_c) - M_4 t_c^4 / 24 <= max f <= c(t_c) + c'(t_c)^2 / (2 kappa) + M_4 R^4 / 24;
+
+the crest is accepted with the value c(t_c) when the bracket is below ACCURACY sum |P_m|
+(typically at the first evaluation: the quartic's vertex is ~1e-5 mesh cycles off), else the
+start moves to t_c and the test repeats (at most REFINE_STEPS evaluations).
+
+T = 32 samples per mesh cycle (~11 per period of the third mesh harmonic): fewer leave more
+crests within the bound, more cost FFT time (bench_tolerance).
 """
 
 from __future__ import annotations
@@ -33,22 +59,155 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import scipy.fft as sp_fft
+
+from hypoid_mbs.solvers.analytic.periodic_extrema import _weights
 
 SAMPLES_PER_CYCLE = 32  # T: > 2 x the harmonics per mesh cycle (each part's Nyquist)
-NEWTON_STEPS = 3  # from the parabola vertex, O(spacing^3) off: quadratic convergence
-STEP_TOLERANCE = 1e-9  # mesh cycles
-CHUNK_ROWS = 512  # series whose samples are held at once
-CANDIDATES = 4096  # crests refined together
+CHUNK_ROWS = 256  # series whose samples are held at once (they stay in the cache)
+REFINE_STEPS = 6  # evaluations per crest at most (one or two in practice)
+# Certified error of a refined crest, of sum |P_m|: above the round-off of the ~150-term sums
+# (~sqrt(150) eps ~ 1e-15), far below any physical difference.
+ACCURACY = 1e-14
+_U2 = (15.0 - math.sqrt(145.0)) / 10.0  # u^2 where u (u^2 - 1)(u^2 - 4) is extremal on |u|<1
+QUARTIC_REMAINDER = math.sqrt(_U2) * (1.0 - _U2) * (4.0 - _U2) / 120.0  # 1.4187 / 5!
 
 
-def _samples(P: np.ndarray, period: int, t: int, spec: np.ndarray) -> np.ndarray:
-    """Re sum_k P_k e^{2 pi i k x / period} (orders k = 1..K) on x = n / t, n < period t;
-    ``spec`` (>= rows, period t // 2 + 1) is zero outside columns 1..K and is reused."""
-    n = period * t
-    part = spec[:P.shape[0]]
+def _samples(P: np.ndarray, n: int, spec: np.ndarray, out: np.ndarray) -> np.ndarray:
+    """Re sum_k P_k e^{2 pi i k j / n} (orders k = 1..K) on j < n for each row; ``spec``
+    (>= rows, n // 2 + 1) is zero outside columns 1..K and is reused, as is ``out``."""
+    rows = P.shape[0]
+    part = spec[:rows]
     np.multiply(P, 0.5 * n, out=part[:, 1:P.shape[1] + 1])
-    return sp_fft.irfft(part, n=n, axis=1)
+    return np.fft.irfft(part, n=n, axis=1, out=out[:rows])
+
+
+def _moments(P: np.ndarray, omega: np.ndarray) -> np.ndarray:
+    """M_p = sum_k |P_k| omega_k^p for p = 0..5 (rows, 6): bounds on |f^(p)|."""
+    return np.abs(P) @ (omega[:, None] ** np.arange(6.0))
+
+
+def _quartic_crest(f: np.ndarray, remainder: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The quartic through the samples f (5, c) at u = -2..2 (sample spacings) about each
+    crest: its vertex u* in [-1, 1] and a ceiling on f over |u| <= 1 (module docstring)."""
+    fm2, fm1, f0, f1, f2 = f
+    d1, d2 = f1 - fm1, f2 - fm2
+    s1, s2 = f1 + fm1 - 2.0 * f0, f2 + fm2 - 2.0 * f0
+    c1, c3 = (8.0 * d1 - d2) / 12.0, (d2 - 2.0 * d1) / 12.0
+    c2, c4 = (16.0 * s1 - s2) / 24.0, (s2 - 4.0 * s1) / 24.0
+    kappa = -(2.0 * c2 + 6.0 * np.abs(c3) + 12.0 * np.maximum(c4, 0.0))  # -max p'' on |u|<=1
+    concave = kappa > 0.0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = np.clip(np.where(c2 < 0.0, -0.5 * c1 / np.where(c2 < 0.0, c2, -1.0), 0.0), -1, 1)
+        for _ in range(3):  # Newton on p' = 0: from the parabola's vertex, concave p
+            p2 = 2.0 * c2 + u * (6.0 * c3 + 12.0 * c4 * u)
+            p1 = c1 + u * (2.0 * c2 + u * (3.0 * c3 + 4.0 * c4 * u))
+            u = np.clip(np.where(concave, u - p1 / np.where(concave, p2, -1.0), u), -1, 1)
+        p = f0 + u * (c1 + u * (c2 + u * (c3 + c4 * u)))
+        p1 = c1 + u * (2.0 * c2 + u * (3.0 * c3 + 4.0 * c4 * u))
+        # concave: p(v) <= p(u) + p'(u)(v - u) - kappa (v - u)^2 / 2 <= p(u) + p'^2/(2 kappa)
+        top = np.where(concave, p + p1**2 / (2.0 * np.where(concave, kappa, 1.0)),
+                       f0 + np.abs(c1) + np.maximum(c2, 0.0) + np.abs(c3)
+                       + np.maximum(c4, 0.0))
+    return u, top + remainder
+
+
+class _Part:
+    """One part's series Re sum_k P_k e^{i k omega x} (orders k = 1..K) and its first three
+    derivatives in x (mesh cycles), one x per row.
+
+    e^{i k phi} in two levels, k = q m + r: (w^m)^q w^r with m ~ sqrt(K), ~2 sqrt(K) vector
+    products and one broadcast product instead of K sequential ones (|w| = 1 to round-off,
+    so the error grows like sqrt(K) eps); the terms P_k e^{i k phi} then give the four sums
+    as one real product with the weights of
+    :func:`hypoid_mbs.solvers.analytic.periodic_extrema._weights`. The scratch array is
+    kept: a fresh one per evaluation would be mapped and unmapped by the allocator each time
+    (the page faults cost as much as the arithmetic)."""
+
+    def __init__(self, orders: int, omega: float, rows: int):
+        self.orders, self.omega = orders, omega
+        self.low = max(1, math.isqrt(orders + 1))  # m
+        self.high = -(-(orders + 1) // self.low)  # q = 0 .. Q - 1 covers k = 0 .. K
+        width = self.low * self.high
+        weights = _weights(np.arange(width))
+        weights[:2], weights[2 * (orders + 1):] = 0.0, 0.0  # no order 0, none beyond K
+        self.weights = weights * omega ** np.arange(4.0)  # d/dx = omega d/dphi
+        self.scratch = np.empty(rows * width, dtype=complex)
+
+    def __call__(self, P: np.ndarray, x: np.ndarray) -> np.ndarray:
+        """f, f', f'', f''' (4, S) at x (S,) of the series with phasors P (S, K)."""
+        s, m, q = x.size, self.low, self.high
+        phase = self.omega * x
+        w = np.empty(s, dtype=complex)
+        w.real, w.imag = np.cos(phase), np.sin(phase)
+        low = np.empty((s, m), dtype=complex)  # w^0 .. w^(m-1)
+        low[:, 0] = 1.0
+        for k in range(1, m):
+            np.multiply(low[:, k - 1], w, out=low[:, k])
+        high = np.empty((s, q), dtype=complex)  # w^0, w^m, w^2m ...
+        high[:, 0] = 1.0
+        step = low[:, m - 1] * w
+        for k in range(1, q):
+            np.multiply(high[:, k - 1], step, out=high[:, k])
+        terms = self.scratch[:s * m * q].reshape(s, q, m)
+        np.multiply(high[:, :, None], low[:, None, :], out=terms)
+        terms = terms.reshape(s, q * m)
+        used = terms[:, 1:self.orders + 1]
+        np.multiply(used, P, out=used)
+        return (terms.view(np.float64) @ self.weights).T
+
+
+def _refine(A: np.ndarray, B: np.ndarray, parts: tuple[_Part, _Part], t: int, n: np.ndarray,
+            u: np.ndarray, moments: np.ndarray) -> np.ndarray:
+    """The local maximum of f = a + b about each crest: sample n (an index into the L t
+    samples of the hunting cycle) moved by u samples, each row of A, B (and of the bounds
+    ``moments``, M_0 .. M_5) one crest; certified to ACCURACY sum |P| (module docstring).
+    A crest not certified within REFINE_STEPS evaluations keeps the highest value met (a
+    value f reaches)."""
+    part_a, part_b = parts
+    z1, z2 = (round(2.0 * np.pi / p.omega) for p in parts)
+    # the position in a's and in b's period (samples), kept small for the phases' accuracy
+    xa, xb = (n % (z1 * t)) + np.asarray(u, dtype=float), (n % (z2 * t)) + u
+    m0, m3, m4 = moments[:, 0], moments[:, 3], moments[:, 4]
+    value = np.full(n.size, -np.inf)
+    active = np.arange(n.size)  # the crests not certified yet; A, B, ... hold their rows
+    for _ in range(REFINE_STEPS):
+        g0, g1, g2, g3 = part_a(A, xa / t) + part_b(B, xb / t)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            concave = g2 < 0.0
+            newton = np.where(concave, -g1 / np.where(concave, g2, -1.0), 0.0)
+            radius = 2.0 * np.abs(newton)
+            kappa = -g2 - np.abs(g3) * radius
+            ok = concave & (2.0 * m3 * np.abs(newton) < -g2)
+            # the cubic Taylor polynomial's maximum on |t| <= R: two Newton steps from delta
+            tc = newton
+            for _ in range(2):
+                c1 = g1 + tc * (g2 + 0.5 * g3 * tc)
+                tc = np.clip(tc - c1 / np.where(ok, g2 + g3 * tc, -1.0), -radius, radius)
+            c1 = g1 + tc * (g2 + 0.5 * g3 * tc)
+            cubic = g0 + tc * (g1 + tc * (0.5 * g2 + tc * g3 / 6.0))
+            spread = (c1**2 / (2.0 * np.where(ok, kappa, 1.0))
+                      + m4 * (radius**4 + tc**4) / 24.0)
+        # not certified: move to the cubic's maximum (Newton's step where the crest is not
+        # bracketed yet), or half a spacing uphill where f'' >= 0
+        move = np.where(concave, np.clip(np.where(ok, tc, newton) * t, -1.0, 1.0),
+                        0.5 * np.sign(g1))
+        ok &= spread <= ACCURACY * m0
+        value[active] = np.where(ok, cubic, np.maximum(value[active], g0))
+        if ok.all():
+            break
+        left = ~ok
+        active, A, B, m0, m3, m4 = active[left], A[left], B[left], m0[left], m3[left], m4[left]
+        xa, xb = xa[left] + move[left], xb[left] + move[left]
+    return value
+
+
+def _refine_in_batches(A, B, parts, t, rows, n, u, moments) -> np.ndarray:
+    out = np.empty(rows.size)
+    for k in range(0, rows.size, CHUNK_ROWS):
+        g = slice(k, k + CHUNK_ROWS)
+        r = rows[g]
+        out[g] = _refine(A[r], B[r], parts, t, n[g], u[g], moments[r])
+    return out
 
 
 def hunting_maximum(A: np.ndarray, B: np.ndarray, teeth_pinion: int, teeth_gear: int,
@@ -63,131 +222,81 @@ def hunting_maximum(A: np.ndarray, B: np.ndarray, teeth_pinion: int, teeth_gear:
     if 2 * max(A.shape[1] / z1, B.shape[1] / z2) >= t:
         raise ValueError("samples_per_cycle must exceed twice the harmonics per mesh cycle")
     s = A.shape[0]
-    spacing = 1.0 / t  # in x (mesh cycles)
-    wa = 2 * np.pi * np.arange(1, A.shape[1] + 1) / z1  # d/dx of each part's orders
-    wb = 2 * np.pi * np.arange(1, B.shape[1] + 1) / z2
-    # sample error bound 1/2 max|f''| (spacing/2)^2, and the parabola's: max|f'''| spacing^3
-    # / (9 sqrt 3) (Lagrange remainder of the quadratic through a crest and its neighbours)
-    quadratic = 0.125 * spacing**2 * (np.abs(A) @ wa**2 + np.abs(B) @ wb**2)
-    cubic = spacing**3 / (9.0 * np.sqrt(3.0)) * (np.abs(A) @ wa**3 + np.abs(B) @ wb**3)
+    h = 1.0 / t  # sample spacing in x (mesh cycles)
+    moments = (_moments(A, 2 * np.pi * np.arange(1, A.shape[1] + 1) / z1)
+               + _moments(B, 2 * np.pi * np.arange(1, B.shape[1] + 1) / z2))
+    margin = ACCURACY * moments[:, 0]
+    cell = 0.125 * h**2 * moments[:, 2] + margin
+    remainder = QUARTIC_REMAINDER * h**5 * moments[:, 5]
+    na, nb, total = z1 * t, z2 * t, cycles * t
     q = np.arange(cycles)
     qa, qb = (q % z1) * t, (q % z2) * t  # each mesh cycle's first sample in a and in b
-    total = cycles * t
     coprime = math.gcd(z1, z2) == 1
     crt = np.zeros((z1, z2), dtype=np.int64)
     crt[q % z1, q % z2] = q  # the mesh cycle where pinion cycle i meets gear cycle j
     meets = np.zeros((z1, z2), dtype=bool)
     meets[q % z1, q % z2] = True  # all pairs when z1, z2 are coprime
     best = np.empty(s)
-    spec_a = np.zeros((min(s, CHUNK_ROWS), z1 * t // 2 + 1), dtype=complex)
-    spec_b = np.zeros((min(s, CHUNK_ROWS), z2 * t // 2 + 1), dtype=complex)
-    rows, points, values, ceilings = [], [], [], []
+    chunk = min(s, CHUNK_ROWS)
+    spec_a = np.zeros((chunk, na // 2 + 1), dtype=complex)
+    spec_b = np.zeros((chunk, nb // 2 + 1), dtype=complex)
+    out_a, out_b = np.empty((chunk, na)), np.empty((chunk, nb))
+    parts = (_Part(A.shape[1], 2 * np.pi / z1, chunk), _Part(B.shape[1], 2 * np.pi / z2, chunk))
+    around = np.arange(-2, 3)[:, None]  # the quartic's samples n - 2 .. n + 2
+
+    def near(a, b, r, n):  # f at samples n - 2 .. n + 2 of rows r: (5, c)
+        m = (n[None, :] + around) % total
+        return a[r, m % na] + b[r, m % nb]
+
+    others = []
     for i in range(0, s, CHUNK_ROWS):
-        a = _samples(A[i:i + CHUNK_ROWS], z1, t, spec_a)
-        b = _samples(B[i:i + CHUNK_ROWS], z2, t, spec_b)
+        a = _samples(A[i:i + CHUNK_ROWS], na, spec_a, out_a)
+        b = _samples(B[i:i + CHUNK_ROWS], nb, spec_b, out_b)
         m = a.shape[0]
-        bound = quadratic[i:i + m]
-        upper = a.reshape(m, z1, t).max(axis=1) + b.reshape(m, z2, t).max(axis=1)  # U_k
-        if coprime:  # every (i, j) meets in one mesh cycle (CRT): max_q f at k is U_k
-            first = upper.max(axis=1)
+        a3, b3 = a.reshape(m, z1, t), b.reshape(m, z2, t)
+        upper = a3.max(axis=1) + b3.max(axis=1)  # U_k
+        rows = np.arange(m)
+        k0 = np.argmax(upper, axis=1)
+        if coprime:  # the best sample pairs the best pinion and gear samples at phase k0
+            q0 = crt[np.argmax(a3[rows, :, k0], axis=1), np.argmax(b3[rows, :, k0], axis=1)]
         else:
-            r, k0 = np.arange(m), np.argmax(upper, axis=1)
-            first = (a[r[:, None], qa + k0[:, None]]
-                     + b[r[:, None], qb + k0[:, None]]).max(axis=1)
-        # the phases k that can hold a sample within the bound of the best one, and at each
-        # the pinion samples i and gear samples j that can (a_i + max b or max a + b_j reach
-        # it): only their pairs (i, j), mesh cycle crt[i, j], are added up
-        pr, pk = np.nonzero(upper >= (first - bound)[:, None])
-        col_a = a.reshape(m, z1, t)[pr, :, pk]  # (pairs, z1)
-        col_b = b.reshape(m, z2, t)[pr, :, pk]  # (pairs, z2)
-        low = (first - bound)[pr]
-        near = ((col_a >= (low - col_b.max(axis=1))[:, None])[:, :, None]
-                & (col_b >= (low - col_a.max(axis=1))[:, None])[:, None, :] & meets)
-        hp, hi, hj = np.nonzero(near)
-        here = col_a[hp, hi] + col_b[hp, hj]
-        top = first.copy()
-        np.maximum.at(top, pr[hp], here)
-        best[i:i + m] = top
-        hit = here >= (top - bound)[pr[hp]]
-        cr, here = pr[hp[hit]], here[hit]
-        n = crt[hi[hit], hj[hit]] * t + pk[hp[hit]]  # sample indices n < L t
-        prev, nxt = ((a[cr, (n + d) % total % (z1 * t)] + b[cr, (n + d) % total % (z2 * t)])
-                     for d in (-1, 1))
-        crest = (here >= prev) & (here >= nxt)
-        cr, n, here, prev, nxt = cr[crest], n[crest], here[crest], prev[crest], nxt[crest]
-        # the parabola's vertex and the bound on f above it in the crest's cell
-        curvature = prev - 2.0 * here + nxt
-        concave = curvature < 0.0
-        shift = np.where(concave, 0.5 * (prev - nxt) / np.where(concave, curvature, -1.0), 0.0)
-        vertex = here + 0.25 * (nxt - prev) * shift
-        keep = vertex + cubic[cr + i] >= top[cr]
-        rows.append(cr[keep] + i)
-        points.append((n[keep] + np.clip(shift[keep], -0.5, 0.5)) * spacing)
-        values.append(here[keep])
-        ceilings.append(vertex[keep] + cubic[cr[keep] + i])
-    rows, x = np.concatenate(rows), np.concatenate(points)
-    values, ceiling = np.concatenate(values), np.concatenate(ceilings)
-    # each row's highest crest first: its refined value then rules out every other crest
-    # whose ceiling (vertex + cubic bound) stays below it
-    order = np.lexsort((-ceiling, rows))  # by row, highest ceiling first
-    lead = np.zeros(rows.size, dtype=bool)
-    lead[order[np.diff(rows[order], prepend=-1) != 0]] = True
-    for group in (np.flatnonzero(lead), None):
+            q0 = np.argmax(a[rows[:, None], qa + k0[:, None]]
+                           + b[rows[:, None], qb + k0[:, None]], axis=1)
+        n0 = q0 * t + k0
+        f = near(a, b, rows, n0)
+        u0, _ = _quartic_crest(f, remainder[i:i + m])
+        lead = np.maximum(f[2], _refine(A[i:i + m], B[i:i + m], parts, t, n0, u0,
+                                        moments[i:i + m]))
+        best[i:i + m] = lead
+        low = lead - cell[i:i + m]
+        # the phases k that can hold a sample within the bound of the lead, and at each the
+        # pinion samples i and gear samples j that can (a_i + max b, then a_i + b_j reach it)
+        pr, pk = np.nonzero(upper >= low[:, None])
+        col_a, col_b = a3[pr, :, pk], b3[pr, :, pk]  # (phases, z1), (phases, z2)
+        pi, ii = np.nonzero(col_a >= (low[pr] - col_b.max(axis=1))[:, None])
+        here_a = col_a[pi, ii]
+        pj, jj = np.nonzero(col_b[pi] >= (low[pr[pi]] - here_a)[:, None])
+        ph, ii = pi[pj], ii[pj]
+        if not coprime:
+            hit = meets[ii, jj]
+            ph, ii, jj, pj = ph[hit], ii[hit], jj[hit], pj[hit]
+        r = pr[ph]
+        n = crt[ii, jj] * t + pk[ph]
+        f = near(a, b, r, n)
+        crest = (f[2] >= f[1]) & (f[2] >= f[3]) & (n != n0[r])
+        r, n, f = r[crest], n[crest], f[:, crest]
+        u, ceiling = _quartic_crest(f, remainder[i + r])
+        keep = ceiling >= lead[r] - margin[i + r]
+        others.append((r[keep] + i, n[keep], u[keep], ceiling[keep]))
+    rows, n, u, ceiling = (np.concatenate(v) for v in zip(*others, strict=True))
+    # each row's highest ceiling first: its refined value then rules out every other crest
+    # whose ceiling stays below it
+    order = np.lexsort((-ceiling, rows))
+    first = np.zeros(rows.size, dtype=bool)
+    first[order[np.diff(rows[order], prepend=-1) != 0]] = True
+    for group in (np.flatnonzero(first), None):
         if group is None:
-            group = np.flatnonzero(~lead & (ceiling >= best[rows]))
-        for k in range(0, group.size, CANDIDATES):
-            g = group[k:k + CANDIDATES]
-            values[g] = _ascend(A[rows[g]], B[rows[g]], z1, z2, x[g], values[g], spacing)
-        np.maximum.at(best, rows[group], values[group])
+            group = np.flatnonzero(~first & (ceiling >= best[rows] - margin[rows]))
+        values = _refine_in_batches(A, B, parts, t, rows[group], n[group], u[group], moments)
+        np.maximum.at(best, rows[group], values)
     return best
-
-
-def _powers(phase: np.ndarray, orders: int) -> np.ndarray:
-    """e^{i k phase} for k = 1..K (S, K) in two levels, w^k = w^(k mod m) (w^m)^(k div m)
-    with m ~ sqrt(K): ~2 sqrt(K) vector products and one broadcast product instead of K
-    sequential ones; |w| = 1 to round-off, so the error grows like sqrt(K) eps."""
-    m = max(1, math.isqrt(orders))
-    w = np.exp(1j * phase)
-    low = np.empty((phase.size, m), dtype=complex)  # w^0 .. w^(m-1)
-    low[:, 0] = 1.0
-    for k in range(1, m):
-        np.multiply(low[:, k - 1], w, out=low[:, k])
-    high = np.empty((phase.size, orders // m + 1), dtype=complex)  # w^0, w^m, w^2m ...
-    high[:, 0] = 1.0
-    step = low[:, m - 1] * w
-    for k in range(1, high.shape[1]):
-        np.multiply(high[:, k - 1], step, out=high[:, k])
-    return (high[:, :, None] * low[:, None, :]).reshape(phase.size, -1)[:, 1:orders + 1]
-
-
-def _part(P: np.ndarray, omega: float, x: np.ndarray) -> tuple[np.ndarray, np.ndarray,
-                                                               np.ndarray]:
-    """f, f', f'' in x of Re sum_k P_k e^{i k omega x} (orders k = 1..K), one x per row."""
-    k = np.arange(1, P.shape[1] + 1, dtype=float)
-    t = (P * _powers(omega * x, P.shape[1])) @ np.stack([np.ones_like(k), k, k * k],
-                                                         axis=1).astype(complex)
-    return t[:, 0].real, -omega * t[:, 1].imag, -omega**2 * t[:, 2].real
-
-
-def _ascend(A: np.ndarray, B: np.ndarray, z1: int, z2: int, x: np.ndarray, value: np.ndarray,
-            spacing: float) -> np.ndarray:
-    """The highest value met by at most NEWTON_STEPS Newton steps on f'(x) = 0 from each
-    start x (mesh cycles; steps clipped to a sample spacing). A start whose step falls below
-    STEP_TOLERANCE has converged (its value then misses the crest by < 1/2 |f''| step^2,
-    round-off) and is not evaluated again."""
-    wa, wb = 2 * np.pi / z1, 2 * np.pi / z2
-    x, value = x.astype(float), value.astype(float)
-    active = np.arange(x.size)
-    for step_no in range(NEWTON_STEPS + 1):
-        parts = (_part(A[active], wa, x[active]), _part(B[active], wb, x[active]))
-        g0, g1, g2 = (p + q for p, q in zip(*parts, strict=True))
-        value[active] = np.maximum(value[active], g0)
-        if step_no == NEWTON_STEPS:
-            break
-        step = np.clip(np.where(g2 < 0, -g1 / np.where(g2 < 0, g2, -1.0), 0.0),
-                       -spacing, spacing)
-        x[active] += step
-        active = active[np.abs(step) >= STEP_TOLERANCE]
-        if active.size == 0:
-            break
-    return value
