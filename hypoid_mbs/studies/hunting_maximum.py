@@ -86,6 +86,17 @@ def _moments(P: np.ndarray, omega: np.ndarray) -> np.ndarray:
     return np.abs(P) @ (omega[:, None] ** np.arange(6.0))
 
 
+def part_moments(c: np.ndarray, gain: np.ndarray, teeth: int) -> np.ndarray:
+    """The bounds M_0 .. M_5 (V, S, 6) of one part's series with phasors P = c G (c: V
+    draws' coefficients at the part's orders 1..K, G: S speeds' gains), from the factors:
+    |c_k G_k| = |c_k| |G_k|, so M_p = (|c| omega^p) |G|^T, one product instead of |P| of
+    every row. ``teeth``: the part's period in mesh cycles."""
+    omega = 2 * np.pi * np.arange(1, c.shape[1] + 1) / teeth
+    weighted = np.abs(c)[:, None, :] * (omega ** np.arange(6.0)[:, None])  # (V, 6, K)
+    m = (weighted.reshape(-1, c.shape[1]) @ np.abs(gain).T).reshape(c.shape[0], 6, -1)
+    return m.transpose(0, 2, 1)
+
+
 def _quartic_crest(f: np.ndarray, remainder: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The quartic through the samples f (5, c) at u = -2..2 (sample spacings) about each
     crest: its vertex u* in [-1, 1] and a ceiling on f over |u| <= 1 (module docstring)."""
@@ -211,20 +222,23 @@ def _refine_in_batches(A, B, parts, t, rows, n, u, moments) -> np.ndarray:
 
 
 def hunting_maximum(A: np.ndarray, B: np.ndarray, teeth_pinion: int, teeth_gear: int,
-                    samples_per_cycle: int = SAMPLES_PER_CYCLE) -> np.ndarray:
+                    samples_per_cycle: int = SAMPLES_PER_CYCLE,
+                    moments: np.ndarray | None = None) -> np.ndarray:
     """max over x of a(x mod z1) + b(x mod z2) for each row (module docstring).
 
     ``A`` (S, Ka): a's phasors at orders k = 1..Ka of its period z1 (hunting order
     k L/z1); ``B`` (S, Kb): b's at orders 1..Kb of its period z2 (hunting order k L/z2; zero
-    where that order is one of a's)."""
+    where that order is one of a's). ``moments`` (S, 6): the bounds M_0 .. M_5 of a + b
+    if the caller has them (:func:`part_moments`), else they are computed from A and B."""
     z1, z2, t = int(teeth_pinion), int(teeth_gear), int(samples_per_cycle)
     cycles = math.lcm(z1, z2)
     if 2 * max(A.shape[1] / z1, B.shape[1] / z2) >= t:
         raise ValueError("samples_per_cycle must exceed twice the harmonics per mesh cycle")
     s = A.shape[0]
     h = 1.0 / t  # sample spacing in x (mesh cycles)
-    moments = (_moments(A, 2 * np.pi * np.arange(1, A.shape[1] + 1) / z1)
-               + _moments(B, 2 * np.pi * np.arange(1, B.shape[1] + 1) / z2))
+    if moments is None:
+        moments = (_moments(A, 2 * np.pi * np.arange(1, A.shape[1] + 1) / z1)
+                   + _moments(B, 2 * np.pi * np.arange(1, B.shape[1] + 1) / z2))
     margin = ACCURACY * moments[:, 0]
     cell = 0.125 * h**2 * moments[:, 2] + margin
     remainder = QUARTIC_REMAINDER * h**5 * moments[:, 5]

@@ -77,7 +77,7 @@ from hypoid_mbs.solvers.analytic.kv_curve import check_speeds, dynamic_load_fact
 from hypoid_mbs.solvers.analytic.periodic_extrema import derivatives
 from hypoid_mbs.solvers.analytic.steady_state import mesh_dynamics, output_phasors
 from hypoid_mbs.solvers.empirical import ISO_EDITION, iso_10300_method_c
-from hypoid_mbs.studies.hunting_maximum import hunting_maximum
+from hypoid_mbs.studies.hunting_maximum import hunting_maximum, part_moments
 
 DEFAULT_HARMONICS = 3  # LTE harmonics per mesh cycle (x the hunting cycles: sub-mesh orders)
 DEFAULT_SAMPLES = 16  # load-sharing samples per mesh cycle
@@ -278,13 +278,20 @@ def _rotation_order_kv(sc: Scenario, c: np.ndarray, k_mean: float, z1: int, z2: 
     gain_b[:, gear // (cycles // z2) - 1] = gain[:, pinion.size:]
     c_a = c[:, pinion - 1]
     c_b = c[:, np.arange(1, harmonics * z2 + 1) * (cycles // z2) - 1]
+    # the bounds of each row's series from the factors (a's and b's orders are disjoint)
+    moments = part_moments(c_a, gain_a, z1) + part_moments(c_b, gain_b, z2)
     out = np.empty((len(c), n.size))
     per = max(1, STACK_ROWS // n.size)
+    # the rows' phasors, written in place (fresh arrays this large cost page faults)
+    A = np.empty((per, n.size, gain_a.shape[1]), dtype=complex)
+    B = np.empty((per, n.size, gain_b.shape[1]), dtype=complex)
     for j in range(0, len(c), per):
-        A = (c_a[j:j + per, None, :] * gain_a[None]).reshape(-1, gain_a.shape[1])
-        B = (c_b[j:j + per, None, :] * gain_b[None]).reshape(-1, gain_b.shape[1])
-        top = hunting_maximum(A, B, z1, z2).reshape(-1, n.size)
-        out[j:j + per] = 1.0 + top / md.model.static_mesh_force
+        d = min(per, len(c) - j)
+        np.multiply(c_a[j:j + d, None, :], gain_a[None], out=A[:d])
+        np.multiply(c_b[j:j + d, None, :], gain_b[None], out=B[:d])
+        top = hunting_maximum(A[:d].reshape(d * n.size, -1), B[:d].reshape(d * n.size, -1),
+                              z1, z2, moments=moments[j:j + d].reshape(d * n.size, 6))
+        out[j:j + d] = 1.0 + top.reshape(d, n.size) / md.model.static_mesh_force
     return out
 
 

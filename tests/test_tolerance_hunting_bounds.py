@@ -1,0 +1,99 @@
+"""The certified bounds the hunting maximum prunes with: the quartic ceiling of a sampled crest
+and the refined crest's error, each against an independent dense evaluation of the series."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from hypoid_mbs.studies.hunting_maximum import (
+    ACCURACY,
+    QUARTIC_REMAINDER,
+    _Part,
+    _quartic_crest,
+    _refine,
+)
+
+T = 32  # samples per mesh cycle, as the hunting maximum takes them
+DENSE = 4001  # points over a crest's two sample spacings: the dense reference
+
+
+def _series(rng, orders):
+    """A random series on a few frequencies up to 3 per mesh cycle (the seed's third mesh
+    harmonic), sizes spread over decades so that single high orders dominate some crests."""
+    omega = 2 * np.pi * rng.uniform(0.5, 3.0, orders)  # rad per mesh cycle
+    P = (rng.normal(size=orders) + 1j * rng.normal(size=orders)) * rng.uniform(0, 1, orders)**3
+    return omega, P
+
+
+def _f(omega, P, x):
+    return (P[None, :] * np.exp(1j * np.outer(x, omega))).real.sum(axis=1)
+
+
+def test_quartic_ceiling_bounds_the_crest_and_needs_its_remainder():
+    """Every sampled crest (f_n >= f_n+-1) of 300 random series: the maximum of f over
+    [x_n-1, x_n+1] from DENSE points (error below M_2 (2h/DENSE)^2/8 ~ 1e-8 of the
+    remainder) stays below the ceiling (the quartic through 5 samples plus M_5 h^5 1.4187/5!).
+    The bound is not slack: the quartic alone misses the dense maximum at most crests, and at
+    some crest the dense maximum lies within half the remainder of the ceiling, so a
+    remainder half as large would fail the first assertion there."""
+    rng = np.random.default_rng(3)
+    h = 1.0 / T
+    slack = []
+    for _ in range(300):
+        omega, P = _series(rng, 6)
+        xs = rng.uniform(0, 10) + h * np.arange(-40, 41)
+        fs = _f(omega, P, xs)
+        remainder = QUARTIC_REMAINDER * h**5 * (np.abs(P) @ omega**5)
+        for c in range(2, xs.size - 2):
+            if fs[c] >= fs[c - 1] and fs[c] >= fs[c + 1]:
+                _, ceiling = _quartic_crest(fs[c - 2:c + 3].reshape(5, 1), np.array([remainder]))
+                dense = _f(omega, P, xs[c] + h * np.linspace(-1.0, 1.0, DENSE)).max()
+                slack.append((ceiling[0] - dense) / remainder)
+    slack = np.array(slack)
+    assert slack.size > 1000
+    assert slack.min() >= 0.0
+    assert np.mean(slack < 1.0) > 0.3  # the quartic's own maximum is below the truth
+    assert slack.min() < 0.5
+
+
+def test_refined_crest_is_the_local_maximum_to_the_certified_accuracy():
+    """Starts up to half a spacing off the crests of random two-part series (a: period 11
+    mesh cycles, 33 orders; b: period 41, 123 orders, as the seed's parts): the refined value
+    against the crest found by 60 bisection steps on f' (evaluated independently as a direct
+    sum of exponentials) within ACCURACY sum |P| (the certificate's promise), and never above
+    it by more than that."""
+    rng = np.random.default_rng(11)
+    z1, z2, rows = 11, 41, 48
+    A = (rng.normal(size=(rows, 3 * z1)) + 1j * rng.normal(size=(rows, 3 * z1))) * 0.2
+    A[:, z1 - 1::z1] *= 20.0  # the mesh orders carry most of the energy, as in a draw
+    B = (rng.normal(size=(rows, 3 * z2)) + 1j * rng.normal(size=(rows, 3 * z2))) * 0.1
+    B[:, z2 - 1::z2] = 0.0
+    wa = 2 * np.pi * np.arange(1, 3 * z1 + 1) / z1
+    wb = 2 * np.pi * np.arange(1, 3 * z2 + 1) / z2
+
+    def derivative(r, x, p):  # d^p f / dx^p, direct sums (x reduced to each part's period)
+        return sum(((1j * w) ** p * P[r] * np.exp(1j * w * (x % z))).real.sum()
+                   for P, w, z in ((A, wa, z1), (B, wb, z2)))
+
+    # a crest of each row: its best sample over the hunting cycle (the whole series at its
+    # hunting orders 41 k and 11 k, one inverse FFT), bracketed by f' changing sign
+    size = 451 * T
+    spectrum = np.zeros((rows, size // 2 + 1), dtype=complex)
+    spectrum[:, 41 * np.arange(1, 3 * z1 + 1)] += A * (size / 2)
+    spectrum[:, 11 * np.arange(1, 3 * z2 + 1)] += B * (size / 2)
+    n = np.argmax(np.fft.irfft(spectrum, n=size, axis=1), axis=1)
+    truth = np.empty(rows)
+    for r in range(rows):
+        lo, hi = (n[r] - 1) / T, (n[r] + 1) / T
+        for _ in range(60):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if derivative(r, mid, 1) > 0 else (lo, mid)
+        truth[r] = derivative(r, 0.5 * (lo + hi), 0)
+    absolute = np.abs(np.concatenate([A, B], axis=1))
+    omega = np.concatenate([wa, wb])
+    moments = absolute @ (omega[:, None] ** np.arange(6.0))
+    parts = (_Part(A.shape[1], 2 * np.pi / z1, rows), _Part(B.shape[1], 2 * np.pi / z2, rows))
+    u = rng.uniform(-0.5, 0.5, rows)
+    got = _refine(A, B, parts, T, n, u, moments)
+    # the bisection's own error: round-off of the direct sums, ~1e-15 of sum |P|
+    np.testing.assert_allclose(got, truth, rtol=0, atol=ACCURACY * moments[:, 0].min())
