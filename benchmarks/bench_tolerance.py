@@ -15,8 +15,9 @@ resonance peaks (about 1000 in all by default), over the hunting cycle (451 mesh
 2. stacked path (:func:`hypoid_mbs.studies.tolerance.grade_kv`, what
    ``tolerance_monte_carlo`` runs): model, modes and the mesh gain G at the 153 rotation
    orders once, every draw's load sharing as one weighted sum over phases and draws, P = c G,
-   and the maximum from the pinion and gear parts' samples (all ``--variants`` draws; the
-   gear set's one-off work is in its time).
+   and the maximum from the pinion and gear parts' samples: the best sample's crest refined
+   first, the other crests only where their certified ceiling reaches it (all ``--variants``
+   draws; the gear set's one-off work is in its time).
 
 Rates are per CPU second of this process (they hold on a loaded machine; the load average
 is printed), wall-clock beside them; the two paths' Kv of the common draws are compared

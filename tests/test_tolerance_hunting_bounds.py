@@ -8,12 +8,13 @@ import numpy as np
 from hypoid_mbs.studies.hunting_maximum import (
     ACCURACY,
     QUARTIC_REMAINDER,
+    SAMPLES_PER_CYCLE,
     _Part,
     _quartic_crest,
     _refine,
 )
 
-T = 32  # samples per mesh cycle, as the hunting maximum takes them
+T = SAMPLES_PER_CYCLE  # samples per mesh cycle, as the hunting maximum takes them
 DENSE = 4001  # points over a crest's two sample spacings: the dense reference
 
 

@@ -46,12 +46,15 @@ below -kappa = f'' + |f'''| R, and by Taylor's theorem
 
     c(t_c) - M_4 t_c^4 / 24 <= max f <= c(t_c) + c'(t_c)^2 / (2 kappa) + M_4 R^4 / 24;
 
-the crest is accepted with the value c(t_c) when the bracket is below ACCURACY sum |P_m|
-(typically at the first evaluation: the quartic's vertex is ~1e-5 mesh cycles off), else the
-start moves to t_c and the test repeats (at most REFINE_STEPS evaluations).
+the crest is accepted with the value c(t_c) when the bracket is below ACCURACY sum |P_m|,
+else the start moves to t_c and the test repeats (at most REFINE_STEPS evaluations; 1.5 per
+crest on the seed's grade-6 draws, 1.15 crests per row).
 
-T = 32 samples per mesh cycle (~11 per period of the third mesh harmonic): fewer leave more
-crests within the bound, more cost FFT time (bench_tolerance).
+T = 24 samples per mesh cycle (8 per period of the third mesh harmonic) and chunks of 512
+rows were the fastest of T = 24, 28, 32, 40 and 256 to 1024 rows for the seed's draws
+(alternated runs, CPU time; 32 within the noise): fewer samples leave more crests within the
+bound, more cost FFT time, which is then ~40 % of the whole (the gear part's z2 T points; the
+prime 41 makes that transform ~2x slower per point than a power of two).
 """
 
 from __future__ import annotations
@@ -62,8 +65,8 @@ import numpy as np
 
 from hypoid_mbs.solvers.analytic.periodic_extrema import _weights
 
-SAMPLES_PER_CYCLE = 32  # T: > 2 x the harmonics per mesh cycle (each part's Nyquist)
-CHUNK_ROWS = 256  # series whose samples are held at once (they stay in the cache)
+SAMPLES_PER_CYCLE = 24  # T: > 2 x the harmonics per mesh cycle (each part's Nyquist)
+CHUNK_ROWS = 512  # series whose samples are held at once
 REFINE_STEPS = 6  # evaluations per crest at most (one or two in practice)
 # Certified error of a refined crest, of sum |P_m|: above the round-off of the ~150-term sums
 # (~sqrt(150) eps ~ 1e-15), far below any physical difference.
