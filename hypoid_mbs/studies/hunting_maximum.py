@@ -38,16 +38,16 @@ rest only if their ceiling still reaches the row's best refined value. Every pru
 an upper bound with a value some point of f reaches, with the margin ACCURACY sum |P_m|; the
 result is the same maximum as an exhaustive refinement of every sampled crest, to round-off.
 
-**Refinement** (:func:`_refine`): f, f', f'', f''' of both parts at the quartic's vertex
-(each part from its own few orders), the cubic Taylor polynomial c(t) about it and its
-maximum t_c. With delta = -f'/f'' and R = 2 |delta|: if 2 M_3 |delta| < -f'', f' is monotone on
-|t| <= R and changes sign there (the crest lies within R), c is concave there with curvature
-below -kappa = f'' + |f'''| R, and by Taylor's theorem
+**Refinement** (:func:`_refine`): f .. f'''' of both parts at the quartic's vertex (each part
+from its own few orders), the quartic Taylor polynomial q(t) about it and its maximum t_c.
+With delta = -f'/f'' and R = 2 |delta|: if 2 M_3 |delta| < -f'', f' is monotone on |t| <= R
+and changes sign there (the crest lies within R); if also kappa = -f'' - |f'''| R -
+|f''''| R^2/2 > 0, q is concave there with curvature below -kappa, and by Taylor's theorem
 
-    c(t_c) - M_4 t_c^4 / 24 <= max f <= c(t_c) + c'(t_c)^2 / (2 kappa) + M_4 R^4 / 24;
+    q(t_c) - M_5 |t_c|^5 / 120 <= max f <= q(t_c) + q'(t_c)^2 / (2 kappa) + M_5 R^5 / 120;
 
-the crest is accepted with the value c(t_c) when the bracket is below ACCURACY sum |P_m|,
-else the start moves to t_c and the test repeats (at most REFINE_STEPS evaluations; 1.5 per
+the crest is accepted with the value q(t_c) when the bracket is below ACCURACY sum |P_m|,
+else the start moves to t_c and the test repeats (at most REFINE_STEPS evaluations; 1.07 per
 crest on the seed's grade-6 draws, 1.15 crests per row).
 
 T = 24 samples per mesh cycle (8 per period of the third mesh harmonic) and chunks of 512
@@ -126,29 +126,31 @@ def _quartic_crest(f: np.ndarray, remainder: np.ndarray) -> tuple[np.ndarray, np
 
 
 class _Part:
-    """One part's series Re sum_k P_k e^{i k omega x} (orders k = 1..K) and its first three
+    """One part's series Re sum_k P_k e^{i k omega x} (orders k = 1..K) and its first four
     derivatives in x (mesh cycles), one x per row.
 
     e^{i k phi} in two levels, k = q m + r: (w^m)^q w^r with m ~ sqrt(K), ~2 sqrt(K) vector
     products and one broadcast product instead of K sequential ones (|w| = 1 to round-off,
-    so the error grows like sqrt(K) eps); the terms P_k e^{i k phi} then give the four sums
+    so the error grows like sqrt(K) eps); the terms P_k e^{i k phi} then give the five sums
     as one real product with the weights of
-    :func:`hypoid_mbs.solvers.analytic.periodic_extrema._weights`. The scratch array is
-    kept: a fresh one per evaluation would be mapped and unmapped by the allocator each time
-    (the page faults cost as much as the arithmetic)."""
+    :func:`hypoid_mbs.solvers.analytic.periodic_extrema._weights` and sum k^4 Re T. The
+    scratch array is kept: a fresh one per evaluation would be mapped and unmapped by the
+    allocator each time (the page faults cost as much as the arithmetic)."""
 
     def __init__(self, orders: int, omega: float, rows: int):
         self.orders, self.omega = orders, omega
         self.low = max(1, math.isqrt(orders + 1))  # m
         self.high = -(-(orders + 1) // self.low)  # q = 0 .. Q - 1 covers k = 0 .. K
         width = self.low * self.high
-        weights = _weights(np.arange(width))
+        k = np.arange(width)
+        weights = np.zeros((2 * width, 5))  # f .. f'''' (f'''' = sum k^4 Re T)
+        weights[:, :4], weights[0::2, 4] = _weights(k), k.astype(float) ** 4
         weights[:2], weights[2 * (orders + 1):] = 0.0, 0.0  # no order 0, none beyond K
-        self.weights = weights * omega ** np.arange(4.0)  # d/dx = omega d/dphi
+        self.weights = weights * omega ** np.arange(5.0)  # d/dx = omega d/dphi
         self.scratch = np.empty(rows * width, dtype=complex)
 
     def __call__(self, P: np.ndarray, x: np.ndarray) -> np.ndarray:
-        """f, f', f'', f''' (4, S) at x (S,) of the series with phasors P (S, K)."""
+        """f, f', f'', f''', f'''' (5, S) at x (S,) of the series with phasors P (S, K)."""
         s, m, q = x.size, self.low, self.high
         phase = self.omega * x
         w = np.empty(s, dtype=complex)
@@ -181,36 +183,38 @@ def _refine(A: np.ndarray, B: np.ndarray, parts: tuple[_Part, _Part], t: int, n:
     z1, z2 = (round(2.0 * np.pi / p.omega) for p in parts)
     # the position in a's and in b's period (samples), kept small for the phases' accuracy
     xa, xb = (n % (z1 * t)) + np.asarray(u, dtype=float), (n % (z2 * t)) + u
-    m0, m3, m4 = moments[:, 0], moments[:, 3], moments[:, 4]
+    m0, m3, m5 = moments[:, 0], moments[:, 3], moments[:, 5]
     value = np.full(n.size, -np.inf)
     active = np.arange(n.size)  # the crests not certified yet; A, B, ... hold their rows
     for _ in range(REFINE_STEPS):
-        g0, g1, g2, g3 = part_a(A, xa / t) + part_b(B, xb / t)
+        g0, g1, g2, g3, g4 = part_a(A, xa / t) + part_b(B, xb / t)
         with np.errstate(divide="ignore", invalid="ignore"):
             concave = g2 < 0.0
             newton = np.where(concave, -g1 / np.where(concave, g2, -1.0), 0.0)
             radius = 2.0 * np.abs(newton)
-            kappa = -g2 - np.abs(g3) * radius
-            ok = concave & (2.0 * m3 * np.abs(newton) < -g2)
-            # the cubic Taylor polynomial's maximum on |t| <= R: two Newton steps from delta
+            # q's curvature on |t| <= R stays below -kappa
+            kappa = -g2 - radius * (np.abs(g3) + 0.5 * radius * np.abs(g4))
+            ok = concave & (2.0 * m3 * np.abs(newton) < -g2) & (kappa > 0.0)
+            # the quartic Taylor polynomial q's maximum on |t| <= R: Newton steps from delta
             tc = newton
             for _ in range(2):
-                c1 = g1 + tc * (g2 + 0.5 * g3 * tc)
-                tc = np.clip(tc - c1 / np.where(ok, g2 + g3 * tc, -1.0), -radius, radius)
-            c1 = g1 + tc * (g2 + 0.5 * g3 * tc)
-            cubic = g0 + tc * (g1 + tc * (0.5 * g2 + tc * g3 / 6.0))
-            spread = (c1**2 / (2.0 * np.where(ok, kappa, 1.0))
-                      + m4 * (radius**4 + tc**4) / 24.0)
-        # not certified: move to the cubic's maximum (Newton's step where the crest is not
-        # bracketed yet), or half a spacing uphill where f'' >= 0
+                q1 = g1 + tc * (g2 + tc * (0.5 * g3 + tc * g4 / 6.0))
+                q2 = g2 + tc * (g3 + 0.5 * tc * g4)
+                tc = np.clip(tc - q1 / np.where(ok, q2, -1.0), -radius, radius)
+            q1 = g1 + tc * (g2 + tc * (0.5 * g3 + tc * g4 / 6.0))
+            q = g0 + tc * (g1 + tc * (0.5 * g2 + tc * (g3 / 6.0 + tc * g4 / 24.0)))
+            spread = (q1**2 / (2.0 * np.where(ok, kappa, 1.0))
+                      + m5 * (radius**5 + np.abs(tc)**5) / 120.0)
+        # not certified: move to q's maximum (Newton's step where the crest is not bracketed
+        # yet), or half a spacing uphill where f'' >= 0
         move = np.where(concave, np.clip(np.where(ok, tc, newton) * t, -1.0, 1.0),
                         0.5 * np.sign(g1))
         ok &= spread <= ACCURACY * m0
-        value[active] = np.where(ok, cubic, np.maximum(value[active], g0))
+        value[active] = np.where(ok, q, np.maximum(value[active], g0))
         if ok.all():
             break
         left = ~ok
-        active, A, B, m0, m3, m4 = active[left], A[left], B[left], m0[left], m3[left], m4[left]
+        active, A, B, m0, m3, m5 = active[left], A[left], B[left], m0[left], m3[left], m5[left]
         xa, xb = xa[left] + move[left], xb[left] + move[left]
     return value
 
@@ -245,7 +249,7 @@ def hunting_maximum(A: np.ndarray, B: np.ndarray, teeth_pinion: int, teeth_gear:
     margin = ACCURACY * moments[:, 0]
     cell = 0.125 * h**2 * moments[:, 2] + margin
     remainder = QUARTIC_REMAINDER * h**5 * moments[:, 5]
-    na, nb, total = z1 * t, z2 * t, cycles * t
+    na, nb = z1 * t, z2 * t
     q = np.arange(cycles)
     qa, qb = (q % z1) * t, (q % z2) * t  # each mesh cycle's first sample in a and in b
     coprime = math.gcd(z1, z2) == 1
@@ -261,9 +265,9 @@ def hunting_maximum(A: np.ndarray, B: np.ndarray, teeth_pinion: int, teeth_gear:
     parts = (_Part(A.shape[1], 2 * np.pi / z1, chunk), _Part(B.shape[1], 2 * np.pi / z2, chunk))
     around = np.arange(-2, 3)[:, None]  # the quartic's samples n - 2 .. n + 2
 
-    def near(a, b, r, n):  # f at samples n - 2 .. n + 2 of rows r: (5, c)
-        m = (n[None, :] + around) % total
-        return a[r, m % na] + b[r, m % nb]
+    def near(a, b, r, n):  # f at samples n - 2 .. n + 2 of rows r: (5, c); L t = 0 mod z t
+        m = n[None, :] + around
+        return a.ravel()[r * na + m % na] + b.ravel()[r * nb + m % nb]
 
     others = []
     for i in range(0, s, CHUNK_ROWS):
