@@ -38,14 +38,14 @@ sample (any of them may hold the maximum) is refined by Newton steps on f' = 0, 
 :mod:`hypoid_mbs.solvers.analytic.periodic_extrema`.
 
 The stacked path (:func:`grade_kv`, what :func:`tolerance_monte_carlo` runs) gives the same
-Kv to round-off at 30-40 times the rate (bench_tolerance): where a draw's engaged pairs all
+Kv to round-off at 40-45 times the rate (bench_tolerance): where a draw's engaged pairs all
 carry load, its deflection is a weighted sum of its teeth's position errors, and only the
 rotation orders (153 of the seed's 1353) carry energy (:mod:`hypoid_mbs.mesh.hunting_cycle`;
 criterion: the coefficients off them below DISCARD_SHARE of sum |c_m|, else the draw is
 solved over all orders). The model, the complex modes and the mesh gain G at those orders
 are built once per gear set, every draw's load sharing is one weighted sum over phases and
-draws, P = c G, and the maximum comes from the pinion and gear parts' samples
-(:mod:`hypoid_mbs.studies.hunting_maximum`).
+draws, P = c G (the bounds the maximum search prunes with from |c| |G|), and the maximum
+comes from the pinion and gear parts' samples (:mod:`hypoid_mbs.studies.hunting_maximum`).
 
 Percentiles P50, P95, P99 of Kv at every speed are set against ISO 10300-1:2023 Method C of
 the grade (empirical; it knows only the pitch-line velocity and the grade).
