@@ -121,3 +121,22 @@ def test_stacked_path_equals_the_per_variant_path_over_grades():
         for row, sd in zip(stacked, seeds, strict=True):
             alone, _ = pitch_error_kv(variant_scenario(s, grade, sd, 3, 16), speeds)
             np.testing.assert_allclose(row - 1.0, alone - 1.0, rtol=1e-10, atol=0)
+
+
+def test_stacked_path_equals_the_per_variant_path_on_teeth_sharing_a_factor():
+    """A 10/15 gear set (gcd 5: a hunting cycle of 30 mesh cycles in which pinion and gear
+    cycles i, j meet only where i = j mod 5, so the per-phase bound U_k is not attained and
+    the best sample comes from the meeting pairs): grade_kv against pitch_error_kv per draw,
+    grades 6 and 11, to the same 1e-10 of Kv - 1 as the seed's set (observed ~2e-14)."""
+    import dataclasses
+
+    s = hm.load_scenario("seed_table")
+    s = s.replace(gear_set=dataclasses.replace(s.gear_set, teeth_pinion=10, teeth_gear=15))
+    speeds = np.linspace(1500.0, 4500.0, 5)
+    seeds = variant_seeds(4, 3)
+    for grade in (6, 11):
+        stacked, cycles = grade_kv(s, grade, seeds, speeds)
+        assert cycles == 30
+        for row, sd in zip(stacked, seeds, strict=True):
+            alone, _ = pitch_error_kv(variant_scenario(s, grade, sd, 3, 16), speeds)
+            np.testing.assert_allclose(row - 1.0, alone - 1.0, rtol=1e-10, atol=0)
