@@ -164,6 +164,8 @@ class _Part:
         step = low[:, m - 1] * w
         for k in range(1, q):
             np.multiply(high[:, k - 1], step, out=high[:, k])
+        if self.scratch.size < s * m * q:  # more crests than rows in a chunk
+            self.scratch = np.empty(s * m * q, dtype=complex)
         terms = self.scratch[:s * m * q].reshape(s, q, m)
         np.multiply(high[:, :, None], low[:, None, :], out=terms)
         terms = terms.reshape(s, q * m)
