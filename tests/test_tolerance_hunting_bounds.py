@@ -98,3 +98,16 @@ def test_refined_crest_is_the_local_maximum_to_the_certified_accuracy():
     got = _refine(A, B, parts, T, n, u, moments)
     # the bisection's own error: round-off of the direct sums, ~1e-15 of sum |P|
     np.testing.assert_allclose(got, truth, rtol=0, atol=ACCURACY * moments[:, 0].min())
+
+
+def test_tied_crests_of_a_pure_mesh_harmonic():
+    """A single row whose only order is the first mesh harmonic P (no rotation orders): all
+    451 crests of the hunting cycle tie, each ceiling reaches the lead, so every one is
+    refined (more crests than the call has rows); the maximum is |P| exactly (closed form),
+    to the certified accuracy."""
+    from hypoid_mbs.studies.hunting_maximum import hunting_maximum
+
+    A = np.zeros((1, 33), dtype=complex)
+    A[0, 10] = 3.0 - 4.0j  # order 11 of the pinion part's period: the mesh frequency
+    got = hunting_maximum(A, np.zeros((1, 123), dtype=complex), 11, 41)
+    np.testing.assert_allclose(got, [5.0], rtol=0, atol=ACCURACY * 5.0)
