@@ -1,7 +1,7 @@
 """Benchmark: tolerance Monte Carlo draws per CPU second, stacked against the per-variant path.
 
     python benchmarks/bench_tolerance.py [--variants 40] [--reference 3] [--points 900]
-                                         [--grade 6]
+                                         [--grade 6] [--repeat 2]
 
 One gear set (the seed), ``--variants`` pitch-deviation draws of one grade, on the user's
 ``--points`` speeds from 500 to 6000 rpm plus the speeds that resolve the error-free mesh's
@@ -19,9 +19,10 @@ resonance peaks (about 1000 in all by default), over the hunting cycle (451 mesh
    first, the other crests only where their certified ceiling reaches it (all ``--variants``
    draws; the gear set's one-off work is in its time).
 
-Rates are per CPU second of this process (they hold on a loaded machine; the load average
-is printed), wall-clock beside them; the two paths' Kv of the common draws are compared
-(they must agree to round-off). BLAS single-threaded.
+Rates are per CPU second of this process (the load average is printed: on a machine
+shared with other jobs the CPU time of the same work varies by up to 2x), the best of
+``--repeat`` alternated runs of both paths, wall-clock beside them; the two paths' Kv of the
+common draws are compared (they must agree to round-off). BLAS single-threaded.
 """
 
 from __future__ import annotations
@@ -61,6 +62,7 @@ def main() -> None:
     ap.add_argument("--reference", type=int, default=3)
     ap.add_argument("--points", type=int, default=900)
     ap.add_argument("--grade", type=int, default=6)
+    ap.add_argument("--repeat", type=int, default=2)
     args = ap.parse_args()
     s = hm.load_scenario("seed")
     n = resolving_speeds(variant_scenario(s, args.grade, None, 3, 16),
@@ -70,9 +72,14 @@ def main() -> None:
     print(f"seed, grade {args.grade}: {args.variants} draws on {n.size} speeds "
           f"({args.points} + {n.size - args.points} around the resonance peaks); "
           f"load average {os.getloadavg()[0]:.1f} (2 cores)")
-    per, cpu_per, wall_per = timed(lambda: np.array([
-        pitch_error_kv(variant_scenario(s, args.grade, sd, 3, 16), n)[0] for sd in ref]))
-    (stacked, _), cpu_st, wall_st = timed(lambda: grade_kv(s, args.grade, seeds, n))
+    runs = {"per-variant": [], "stacked": []}
+    for _ in range(args.repeat):  # alternated: a change of the machine's load hits both
+        per, cpu, wall = timed(lambda: np.array([
+            pitch_error_kv(variant_scenario(s, args.grade, sd, 3, 16), n)[0] for sd in ref]))
+        runs["per-variant"].append((cpu, wall))
+        (stacked, _), cpu, wall = timed(lambda: grade_kv(s, args.grade, seeds, n))
+        runs["stacked"].append((cpu, wall))
+    (cpu_per, wall_per), (cpu_st, wall_st) = (min(runs[k]) for k in ("per-variant", "stacked"))
     diff = float(np.max(np.abs(stacked[:len(ref)] - per) / (per - 1.0)))
     rate_per, rate_st = len(ref) / cpu_per, len(seeds) / cpu_st
     for name, count, cpu, wall in (("per-variant", len(ref), cpu_per, wall_per),
