@@ -26,7 +26,8 @@ per mesh cycle; h = 1/T):
   maximum of the quartic through f_{n-2} .. f_{n+2} plus its interpolation remainder
   M_5 h^5 max_{|u|<=1} |u (u^2 - 1)(u^2 - 4)| / 5! (the crest's **ceiling**; the quartic's
   maximum is bounded above by its concavity, or by the sum of its coefficients' sizes where
-  it is not concave);
+  it is not concave); the parabola through f_{n-1} .. f_{n+1} plus M_3 h^3 / (9 sqrt 3)
+  (the quadratic interpolant's remainder) is a looser ceiling, tried first as it is cheaper;
 - a refined crest (below) is its local maximum to within ACCURACY sum |P_m|, certified.
 
 **Search.** In each chunk of rows the best sample's crest (the lead) is refined first; its
@@ -266,6 +267,7 @@ def hunting_maximum(A: np.ndarray, B: np.ndarray, teeth_pinion: int, teeth_gear:
     margin = ACCURACY * moments[:, 0]
     cell = 0.125 * h**2 * moments[:, 2] + margin
     remainder = QUARTIC_REMAINDER * h**5 * moments[:, 5]
+    parabola = h**3 / (9.0 * math.sqrt(3.0)) * moments[:, 3]  # |f - quadratic| on |u| <= 1
     na, nb = z1 * t, z2 * t
     q = np.arange(cycles)
     qa, qb = (q % z1) * t, (q % z2) * t  # each mesh cycle's first sample in a and in b
@@ -322,6 +324,11 @@ def hunting_maximum(A: np.ndarray, B: np.ndarray, teeth_pinion: int, teeth_gear:
         n = crt[ii, jj] * t + pk[ph]
         f = near(a, b, r, n)
         crest = (f[2] >= f[1]) & (f[2] >= f[3]) & (n != n0[r])
+        # the parabola's ceiling (its vertex plus the quadratic's remainder) first: cheap, it
+        # settles most crests; the quartic's (tighter) for the rest
+        curvature = f[1] - 2.0 * f[2] + f[3]  # <= 0 at a crest
+        vertex = f[2] - (f[3] - f[1])**2 / (8.0 * np.where(curvature < 0.0, curvature, -np.inf))
+        crest &= vertex + parabola[i + r] >= lead[r] - margin[i + r]
         r, n, f = r[crest], n[crest], f[:, crest]
         u, ceiling = _quartic_crest(f, remainder[i + r])
         keep = ceiling >= lead[r] - margin[i + r]
