@@ -7,8 +7,10 @@ import numpy as np
 
 from hypoid_mbs.studies.hunting_maximum import (
     ACCURACY,
+    PARABOLA_REMAINDER,
     QUARTIC_REMAINDER,
     SAMPLES_PER_CYCLE,
+    _parabola_crest,
     _Part,
     _quartic_crest,
     _refine,
@@ -30,31 +32,45 @@ def _f(omega, P, x):
     return (P[None, :] * np.exp(1j * np.outer(x, omega))).real.sum(axis=1)
 
 
-def test_quartic_ceiling_bounds_the_crest_and_needs_its_remainder():
+def test_crest_ceilings_bound_the_crest_and_need_their_remainders():
     """Every sampled crest (f_n >= f_n+-1) of 300 random series: the maximum of f over
-    [x_n-1, x_n+1] from DENSE points (error below M_2 (2h/DENSE)^2/8 ~ 1e-8 of the
-    remainder) stays below the ceiling (the quartic through 5 samples plus M_5 h^5 1.4187/5!).
-    The bound is not slack: the quartic alone misses the dense maximum at most crests, and at
-    some crest the dense maximum lies within half the remainder of the ceiling, so a
-    remainder half as large would fail the first assertion there."""
+    [x_n-1, x_n+1] from DENSE points (error below M_2 (2h/DENSE)^2/8 ~ 1e-8 of either
+    remainder) stays below both ceilings - the quartic through 5 samples plus
+    M_5 h^5 1.4187/5!, and the parabola through 3 plus M_3 h^3/(9 sqrt 3) (the remainders'
+    constants are the module's: max |u (u^2-1)(u^2-4)|/5! and max |u (u^2-1)|/3! on
+    |u| <= 1, 2 sqrt 3/9 = 0.3849 for the latter, checked here). Neither bound is
+    slack: each polynomial alone misses the dense maximum at most crests, and at some crest
+    the dense maximum lies within half the remainder of the ceiling, so a remainder half as
+    large would fail the first assertion there."""
     rng = np.random.default_rng(3)
     h = 1.0 / T
-    slack = []
+    slack = {"quartic": [], "parabola": []}
     for _ in range(300):
         omega, P = _series(rng, 6)
         xs = rng.uniform(0, 10) + h * np.arange(-40, 41)
         fs = _f(omega, P, xs)
-        remainder = QUARTIC_REMAINDER * h**5 * (np.abs(P) @ omega**5)
+        remainder = {"quartic": QUARTIC_REMAINDER * h**5 * (np.abs(P) @ omega**5),
+                     "parabola": PARABOLA_REMAINDER * h**3 * (np.abs(P) @ omega**3)}
         for c in range(2, xs.size - 2):
             if fs[c] >= fs[c - 1] and fs[c] >= fs[c + 1]:
-                _, ceiling = _quartic_crest(fs[c - 2:c + 3].reshape(5, 1), np.array([remainder]))
                 dense = _f(omega, P, xs[c] + h * np.linspace(-1.0, 1.0, DENSE)).max()
-                slack.append((ceiling[0] - dense) / remainder)
-    slack = np.array(slack)
-    assert slack.size > 1000
-    assert slack.min() >= 0.0
-    assert np.mean(slack < 1.0) > 0.3  # the quartic's own maximum is below the truth
-    assert slack.min() < 0.5
+                ceiling = {
+                    "quartic": _quartic_crest(fs[c - 2:c + 3].reshape(5, 1),
+                                              np.array([remainder["quartic"]]))[1][0],
+                    "parabola": _parabola_crest(fs[c - 1:c + 2].reshape(3, 1),
+                                                np.array([remainder["parabola"]]))[0]}
+                for k in slack:
+                    slack[k].append((ceiling[k] - dense) / remainder[k])
+    u = np.linspace(-1.0, 1.0, 200001)
+    np.testing.assert_allclose(PARABOLA_REMAINDER, np.abs(u * (u * u - 1)).max() / 6, rtol=1e-9)
+    np.testing.assert_allclose(QUARTIC_REMAINDER,
+                               np.abs(u * (u * u - 1) * (u * u - 4)).max() / 120, rtol=1e-9)
+    for k, v in slack.items():
+        v = np.array(v)
+        assert v.size > 1000, k
+        assert v.min() >= 0.0, k
+        assert np.mean(v < 1.0) > 0.3, k  # the polynomial's own maximum is below the truth
+        assert v.min() < 0.5, k
 
 
 def test_refined_crest_is_the_local_maximum_to_the_certified_accuracy():

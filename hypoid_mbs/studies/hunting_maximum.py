@@ -74,6 +74,7 @@ REFINE_STEPS = 6  # evaluations per crest at most (one or two in practice)
 ACCURACY = 1e-14
 _U2 = (15.0 - math.sqrt(145.0)) / 10.0  # u^2 where u (u^2 - 1)(u^2 - 4) is extremal on |u|<1
 QUARTIC_REMAINDER = math.sqrt(_U2) * (1.0 - _U2) * (4.0 - _U2) / 120.0  # 1.4187 / 5!
+PARABOLA_REMAINDER = 1.0 / (9.0 * math.sqrt(3.0))  # max_{|u|<=1} |u (u^2 - 1)| / 3!
 
 
 def _samples(P: np.ndarray, n: int, spec: np.ndarray, out: np.ndarray) -> np.ndarray:
@@ -114,6 +115,15 @@ def part_moments(c: np.ndarray, gain: np.ndarray, teeth: int) -> np.ndarray:
     weighted = np.abs(c)[:, None, :] * (omega ** np.arange(6.0)[:, None])  # (V, 6, K)
     m = (weighted.reshape(-1, c.shape[1]) @ np.abs(gain).T).reshape(c.shape[0], 6, -1)
     return m.transpose(0, 2, 1)
+
+
+def _parabola_crest(f: np.ndarray, remainder: np.ndarray) -> np.ndarray:
+    """A ceiling on f over |u| <= 1 about each sampled crest from the samples f (3, c) at
+    u = -1, 0, 1: the vertex of the parabola through them (inside |u| <= 1/2 at a crest)
+    plus the quadratic interpolant's remainder M_3 h^3 / (9 sqrt 3) (``remainder``)."""
+    curvature = f[0] - 2.0 * f[1] + f[2]  # <= 0 at a crest
+    return (f[1] - (f[2] - f[0])**2 / (8.0 * np.where(curvature < 0.0, curvature, -np.inf))
+            + remainder)
 
 
 def _quartic_crest(f: np.ndarray, remainder: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -267,7 +277,7 @@ def hunting_maximum(A: np.ndarray, B: np.ndarray, teeth_pinion: int, teeth_gear:
     margin = ACCURACY * moments[:, 0]
     cell = 0.125 * h**2 * moments[:, 2] + margin
     remainder = QUARTIC_REMAINDER * h**5 * moments[:, 5]
-    parabola = h**3 / (9.0 * math.sqrt(3.0)) * moments[:, 3]  # |f - quadratic| on |u| <= 1
+    parabola = PARABOLA_REMAINDER * h**3 * moments[:, 3]  # |f - quadratic| on |u| <= 1
     na, nb = z1 * t, z2 * t
     q = np.arange(cycles)
     qa, qb = (q % z1) * t, (q % z2) * t  # each mesh cycle's first sample in a and in b
@@ -326,9 +336,7 @@ def hunting_maximum(A: np.ndarray, B: np.ndarray, teeth_pinion: int, teeth_gear:
         crest = (f[2] >= f[1]) & (f[2] >= f[3]) & (n != n0[r])
         # the parabola's ceiling (its vertex plus the quadratic's remainder) first: cheap, it
         # settles most crests; the quartic's (tighter) for the rest
-        curvature = f[1] - 2.0 * f[2] + f[3]  # <= 0 at a crest
-        vertex = f[2] - (f[3] - f[1])**2 / (8.0 * np.where(curvature < 0.0, curvature, -np.inf))
-        crest &= vertex + parabola[i + r] >= lead[r] - margin[i + r]
+        crest &= _parabola_crest(f[1:4], parabola[i + r]) >= lead[r] - margin[i + r]
         r, n, f = r[crest], n[crest], f[:, crest]
         u, ceiling = _quartic_crest(f, remainder[i + r])
         keep = ceiling >= lead[r] - margin[i + r]
