@@ -128,13 +128,3 @@ def test_tied_crests_of_a_pure_mesh_harmonic():
     got = hunting_maximum(A, np.zeros((1, 123), dtype=complex), 11, 41)
     np.testing.assert_allclose(got, [5.0], rtol=0, atol=ACCURACY * 5.0)
 
-
-def test_cycle_max_by_halving_equals_the_reduction():
-    """The per-phase maximum over a part's cycles, by halving, equals numpy's reduction
-    exactly for odd and even cycle counts on either side of the switch (max is exact)."""
-    from hypoid_mbs.studies.hunting_maximum import _cycle_max
-
-    rng = np.random.default_rng(5)
-    for cycles in (11, 15, 16, 17, 41, 64):
-        x = rng.normal(size=(7, cycles, T))
-        np.testing.assert_array_equal(_cycle_max(x), x.max(axis=1))

@@ -86,21 +86,6 @@ def _samples(P: np.ndarray, n: int, spec: np.ndarray, out: np.ndarray) -> np.nda
     return np.fft.irfft(part, n=n, axis=1, out=out[:rows])
 
 
-def _cycle_max(x: np.ndarray) -> np.ndarray:
-    """max over the cycles (axis 1) of samples (rows, cycles, T); over many cycles by
-    halving (elementwise maxima of contiguous halves: ~1.7x faster than numpy's reduction
-    over the middle axis for 41 cycles, slower for 11)."""
-    if x.shape[1] < 16:
-        return x.max(axis=1)
-    while x.shape[1] > 1:
-        h = x.shape[1] // 2
-        top = np.maximum(x[:, :h], x[:, h:2 * h])
-        if x.shape[1] % 2:
-            np.maximum(top[:, :1], x[:, 2 * h:], out=top[:, :1])
-        x = top
-    return x[:, 0]
-
-
 def _moments(P: np.ndarray, omega: np.ndarray) -> np.ndarray:
     """M_p = sum_k |P_k| omega_k^p for p = 0..5 (rows, 6): bounds on |f^(p)|."""
     return np.abs(P) @ (omega[:, None] ** np.arange(6.0))
@@ -304,7 +289,7 @@ def hunting_maximum(A: np.ndarray, B: np.ndarray, teeth_pinion: int, teeth_gear:
         b = _samples(B[i:i + CHUNK_ROWS], nb, spec_b, out_b)
         m = a.shape[0]
         a3, b3 = a.reshape(m, z1, t), b.reshape(m, z2, t)
-        upper = _cycle_max(a3) + _cycle_max(b3)  # U_k
+        upper = a3.max(axis=1) + b3.max(axis=1)  # U_k
         rows = np.arange(m)
         k0 = np.argmax(upper, axis=1)
         if coprime:  # the best sample pairs the best pinion and gear samples at phase k0
