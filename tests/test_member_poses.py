@@ -22,6 +22,12 @@ from hypoid_mbs.solvers.analytic.six_dof import RPM, excited_model
 DOFS = {"pinion": (XP, FPT, FPR), "gear": (XG, FGT, FGR)}
 
 
+def translations(moved: np.ndarray, frame, x: int) -> np.ndarray:
+    """(F, 3) global translation of a member whose x, y, z DOFs start at column ``x``, built
+    from its frame vectors (not from the model's scatter matrix)."""
+    return moved[:, x:x + 3] @ np.array([frame.tangential, frame.radial, frame.axis])
+
+
 def _rows(path, entity, component):
     return np.array([v[0] for v in read_entities(path, {entity}, component)[entity].values],
                     dtype=float)
@@ -40,7 +46,7 @@ def test_logged_poses_are_the_displacements_times_the_scale(final_drive_recordin
     geo = model.geometry
     for member, (x, ft, fr) in DOFS.items():
         frame = getattr(geo, member)
-        u = moved[:, x:x + 3] @ np.array([frame.tangential, frame.radial, frame.axis])
+        u = translations(moved, frame, x)
         psi = np.outer(moved[:, ft], frame.tangential) + np.outer(moved[:, fr], frame.radial)
         body = f"{ROOT}/{member}/body"
         t = _rows(path, body, "Transform3D:translation")

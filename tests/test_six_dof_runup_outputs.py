@@ -102,21 +102,24 @@ def test_the_members_move_as_the_run_says(recorded):
     scale (the translation part, built from the member frames here, not from the recording
     code's scatter matrix), and each bearing's arrow is its recorded force on the housing
     turned into global components; rerun stores 3D data as float32: 1e-6 of the largest."""
-    from test_member_poses import DOFS, _rows
+    from test_member_poses import DOFS, _rows, translations
 
     from hypoid_mbs.outputs.recording.member_poses import ROOT, force_entity, pose_scale
     from hypoid_mbs.outputs.recording.six_dof import arrow_scale_n_per_mm, static_force_vectors
 
     path, run, _, summary = recorded
     model = six_dof_model(hm.load_scenario("final_drive"))
-    rows = np.unique(np.linspace(0, run.t.size - 1, min(1200, run.t.size)).round().astype(int))
+    # the run's samples at the instants the poses were recorded at (read back, not re-chosen)
+    body = f"{ROOT}/pinion/body"
+    at = read_entities(path, {body}, "Transform3D:translation")[body].seconds()
+    rows = np.abs(run.t[None, :] - at[:, None]).argmin(axis=1)  # sim_time is stored in ns
+    assert 100 < rows.size < run.t.size and np.allclose(run.t[rows], at, rtol=0, atol=1e-9)
     moved = np.asarray(run.dofs)[rows]
     k = pose_scale(model, moved)
     assert any(f"displaced x{k:g}" in note for note in summary.notes)
     geo = model.geometry
     for member, (x, _, _) in DOFS.items():
-        frame = getattr(geo, member)
-        u = moved[:, x:x + 3] @ np.array([frame.tangential, frame.radial, frame.axis])
+        u = translations(moved, getattr(geo, member), x)
         t = _rows(path, f"{ROOT}/{member}/body", "Transform3D:translation")
         np.testing.assert_allclose(t, k * u, rtol=0, atol=1e-6 * np.abs(k * u).max())
     largest = max(float(np.linalg.norm(f)) for f in static_force_vectors(model).values())
