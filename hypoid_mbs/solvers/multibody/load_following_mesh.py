@@ -94,6 +94,16 @@ def _constant(row: np.ndarray) -> np.ndarray:
     return cubic
 
 
+def _flank_cubics(t: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(segment starts, PPoly cubics) of one flank's rows y (T, m) at torques t (T,): the
+    PCHIP through them (segment i starts at row i; beyond the top row the last cubic goes on:
+    extrapolation, where allowed, bounded by the caller's lower/upper), or, for one table, a
+    constant."""
+    if t.size == 1:
+        return t, _constant(y[0])
+    return t[:-1], np.asarray(PchipInterpolator(t, y, axis=0, extrapolate=True).c)
+
+
 def _segments(cubics: np.ndarray) -> list[list[tuple[float, float, float, float]]]:
     """Per segment, the (c3, c2, c1, c0) of each column as plain floats: evaluated once per
     step in Python (a loop over a few floats is ~5x faster than numpy on them)."""
@@ -182,12 +192,7 @@ def mesh_paths(tables: TorqueTables, geometry: HypoidGeometry, lower: float, upp
         lines = tables.lines_of_action[rows] if given[1] else np.tile(n0, (rows.size, 1))
         for p, n in zip(points, lines, strict=True):
             loaded_mesh_vector(geometry, flank, p, unit_vector(n))
-        y = np.column_stack([points, lines])
-        if rows.size == 1:
-            breaks, cubics = t[rows], _constant(y[0])
-        else:
-            pchip = PchipInterpolator(t[rows], y, axis=0, extrapolate=True)
-            breaks, cubics = t[rows][:-1], np.asarray(pchip.c)
+        breaks, cubics = _flank_cubics(t[rows], np.column_stack([points, lines]))
         lo, hi = ((float(t[rows[0]]), float(upper)) if flank == "drive"
                   else (float(lower), float(t[rows[-1]])))
         paths.append(MeshPath(tuple(float(x) for x in breaks), cubics, lo, hi))
@@ -217,15 +222,10 @@ class MeshLoadTable:
         y = np.column_stack([c.real, c.imag, np.asarray(tables.mean_stiffness, float)])
         pieces: list[tuple[np.ndarray, np.ndarray]] = []  # (breaks, cubics) in torque order
         for rows in (np.flatnonzero(t < 0.0), np.flatnonzero(t > 0.0)):
-            if rows.size == 1:  # one table on this flank: constant in torque
-                pieces.append((t[rows], _constant(y[rows[0]])))
-            elif rows.size:
-                pchip = PchipInterpolator(t[rows], y[rows], axis=0, extrapolate=True)
-                # segment i starts at its own row; beyond the top row the last cubic goes on
-                # (extrapolation, where allowed: lower/upper bound it)
-                pieces.append((t[rows][:-1], np.asarray(pchip.c)))
-                if t[rows[-1]] < 0.0:  # the coast side's top row, held up to T = 0
-                    pieces.append((t[rows][-1:], _constant(y[rows[-1]])))
+            if rows.size:
+                pieces.append(_flank_cubics(t[rows], y[rows]))
+            if rows.size > 1 and t[rows[-1]] < 0.0:  # the coast side's top row, up to T = 0
+                pieces.append((t[rows][-1:], _constant(y[rows[-1]])))
         if (t < 0.0).any() and (t > 0.0).any():  # from T = 0, the drive side's bottom row
             pieces.insert(len(pieces) - 1, (np.array([0.0]), _constant(y[t > 0.0][0])))
         breaks = tuple(float(x) for b, _ in pieces for x in b)
