@@ -128,3 +128,34 @@ def test_tied_crests_of_a_pure_mesh_harmonic():
     got = hunting_maximum(A, np.zeros((1, 123), dtype=complex), 11, 41)
     np.testing.assert_allclose(got, [5.0], rtol=0, atol=ACCURACY * 5.0)
 
+
+
+def test_single_precision_samples_stay_within_their_rounding_bound():
+    """The samples come from single-precision inverse FFTs; every test on them gives way by
+    sample_rounding(N) sum |P| (an a-priori bound from the FFT's L2 error, with a factor to
+    spare). Against double-precision FFTs of the same phasors (their own error ~1e-16 of
+    sum |P|, nine decades below), for the parts' lengths at T = 24 and a longer one, and for
+    spectra that load the rounding differently: random phasors of equal size, decades apart
+    (a few dominate, as the mesh orders do in a draw), and a single order (all energy in one
+    term). The bound must hold for every sample; it is not many decades loose either (the
+    measured error is above 1e-4 of it), so it is a bound on this computation, not a
+    placeholder."""
+    from hypoid_mbs.studies.hunting_maximum import SAMPLE_PRECISION, _samples, sample_rounding
+
+    rng = np.random.default_rng(5)
+    rows = 64
+    worst = 0.0
+    for n, orders in ((11 * T, 33), (41 * T, 123), (41 * 40, 123)):
+        flat = np.exp(2j * np.pi * rng.uniform(size=(rows, orders)))
+        spread = flat * 10.0 ** rng.uniform(-4, 0, size=(rows, orders))
+        single = np.zeros((rows, orders), dtype=complex)
+        single[np.arange(rows), rng.integers(0, orders, rows)] = 1.0 + 1.0j
+        for P in (flat, spread, single):
+            exact = np.fft.irfft(np.pad(P, ((0, 0), (1, n // 2 - orders))) * (0.5 * n), n=n)
+            spec = np.zeros((rows, n // 2 + 1), dtype=SAMPLE_PRECISION)
+            out = np.empty((rows, n), dtype=np.float32)
+            got = _samples(P, n, spec, out).astype(float)
+            error = np.abs(got - exact).max(axis=1) / np.abs(P).sum(axis=1)
+            assert np.all(error <= sample_rounding(n)), (n, error.max(), sample_rounding(n))
+            worst = max(worst, float(error.max() / sample_rounding(n)))
+    assert worst > 1e-4

@@ -54,8 +54,21 @@ crest on the seed's grade-6 draws, 1.15 crests per row).
 T = 24 samples per mesh cycle (8 per period of the third mesh harmonic) and chunks of 512
 rows were the fastest of T = 24, 28, 32, 40 and 256 to 1024 rows for the seed's draws
 (alternated runs, CPU time; 32 within the noise): fewer samples leave more crests within the
-bound, more cost FFT time, which is then ~40 % of the whole (the gear part's z2 T points; the
-prime 41 makes that transform ~2x slower per point than a power of two).
+bound, more cost FFT time (the gear part's z2 T points; the prime 41 makes that transform ~2x
+slower per point than a power of two).
+
+**Single-precision samples.** The samples only choose where to look: the values the result is
+made of come from the refinement, in double precision from the phasors. So the two inverse
+FFTs run in single precision (half the time, and half the memory traffic of the maxima over
+the cycles that follow), and every test on a sample allows for its rounding: an FFT of
+length N computes each sample to within ROUNDING_FACTOR eps (log2 N + 1) sqrt(N) sum |P_m| of
+the exact sum (eps = 2^-24; from the FFT's L2 error bound, Higham, *Accuracy and Stability of
+Numerical Algorithms*, 2nd ed., Thm 24.2, ~5 eps log2 N of the norm, with a factor of >2 to
+spare and the infinity norm bounded by the L2 norm), so a sample is kept when it is within
+that rounding of a threshold, and a ceiling built from samples is raised by the rounding
+times the interpolant's Lebesgue constant (1.25 for the parabola, 89/64 for the quartic on
+|u| <= 1: SPREAD = 1.5 covers both). For the seed's draws the rounding is ~2e-4 of sum
+|P_m|, against the sample-spacing bound M_2 h^2/8 of a few per cent: it costs no extra crests.
 """
 
 from __future__ import annotations
@@ -75,6 +88,16 @@ ACCURACY = 1e-14
 _U2 = (15.0 - math.sqrt(145.0)) / 10.0  # u^2 where u (u^2 - 1)(u^2 - 4) is extremal on |u|<1
 QUARTIC_REMAINDER = math.sqrt(_U2) * (1.0 - _U2) * (4.0 - _U2) / 120.0  # 1.4187 / 5!
 PARABOLA_REMAINDER = 1.0 / (9.0 * math.sqrt(3.0))  # max_{|u|<=1} |u (u^2 - 1)| / 3!
+SAMPLE_PRECISION = np.complex64  # the samples' FFTs (module docstring)
+ROUNDING_FACTOR = 8.0  # of eps (log2 N + 1) sqrt(N) sum |P_m|: a sample's rounding bound
+SPREAD = 1.5  # >= the Lebesgue constants of the parabola (1.25) and the quartic (89/64)
+
+
+def sample_rounding(n: int) -> float:
+    """Bound on |computed - exact| of a sample from the single-precision inverse FFT of
+    length n, per unit sum |P_m| (module docstring)."""
+    eps = float(np.finfo(np.float32).eps) / 2.0  # unit round-off 2^-24
+    return ROUNDING_FACTOR * eps * (math.log2(n) + 1.0) * math.sqrt(n)
 
 
 def _samples(P: np.ndarray, n: int, spec: np.ndarray, out: np.ndarray) -> np.ndarray:
@@ -84,6 +107,18 @@ def _samples(P: np.ndarray, n: int, spec: np.ndarray, out: np.ndarray) -> np.nda
     part = spec[:rows]
     np.multiply(P, 0.5 * n, out=part[:, 1:P.shape[1] + 1])
     return np.fft.irfft(part, n=n, axis=1, out=out[:rows])
+
+
+def _cycle_maximum(x: np.ndarray) -> np.ndarray:
+    """max over axis 1 of x (rows, cycles, phases) by halving: numpy's reduction over a middle
+    axis loops over the short phase axis row by row, ~3x slower."""
+    while x.shape[1] > 1:
+        half = x.shape[1] // 2
+        y = np.maximum(x[:, :half], x[:, half:2 * half])
+        if x.shape[1] % 2:
+            np.maximum(y[:, :1], x[:, 2 * half:], out=y[:, :1])
+        x = y
+    return x[:, 0]
 
 
 def _moments(P: np.ndarray, omega: np.ndarray) -> np.ndarray:
@@ -166,15 +201,13 @@ class _Part:
         phase = self.omega * x
         w = np.empty(s, dtype=complex)
         w.real, w.imag = np.cos(phase), np.sin(phase)
-        low = np.empty((s, m), dtype=complex)  # w^0 .. w^(m-1)
-        low[:, 0] = 1.0
-        for k in range(1, m):
-            np.multiply(low[:, k - 1], w, out=low[:, k])
-        high = np.empty((s, q), dtype=complex)  # w^0, w^m, w^2m ...
-        high[:, 0] = 1.0
-        step = low[:, m - 1] * w
-        for k in range(1, q):
-            np.multiply(high[:, k - 1], step, out=high[:, k])
+        # w^0 .. w^(m-1), then w^0, w^m, w^2m ...: running products (cumprod, one call)
+        low = np.empty((s, m), dtype=complex)
+        low[:, 0], low[:, 1:] = 1.0, w[:, None]
+        np.cumprod(low, axis=1, out=low)
+        high = np.empty((s, q), dtype=complex)
+        high[:, 0], high[:, 1:] = 1.0, (low[:, m - 1] * w)[:, None]
+        np.cumprod(high, axis=1, out=high)
         if self.scratch.size < s * m * q:  # more crests than rows in a chunk
             self.scratch = np.empty(s * m * q, dtype=complex)
         terms = self.scratch[:s * m * q].reshape(s, q, m)
@@ -260,10 +293,13 @@ def hunting_maximum(A: np.ndarray, B: np.ndarray, teeth_pinion: int, teeth_gear:
         moments = (_moments(A, 2 * np.pi * np.arange(1, A.shape[1] + 1) / z1)
                    + _moments(B, 2 * np.pi * np.arange(1, B.shape[1] + 1) / z2))
     margin = ACCURACY * moments[:, 0]
-    cell = 0.125 * h**2 * moments[:, 2] + margin
-    remainder = QUARTIC_REMAINDER * h**5 * moments[:, 5]
-    parabola = PARABOLA_REMAINDER * h**3 * moments[:, 3]  # |f - quadratic| on |u| <= 1
     na, nb = z1 * t, z2 * t
+    # a sample's rounding (both parts): every test on samples gives way by it
+    rounding = sample_rounding(max(na, nb)) * moments[:, 0]
+    cell = 0.125 * h**2 * moments[:, 2] + margin + rounding
+    # the ceilings from rounded samples: their remainders plus the rounding times SPREAD
+    remainder = QUARTIC_REMAINDER * h**5 * moments[:, 5] + SPREAD * rounding
+    parabola = PARABOLA_REMAINDER * h**3 * moments[:, 3] + SPREAD * rounding
     q = np.arange(cycles)
     qa, qb = (q % z1) * t, (q % z2) * t  # each mesh cycle's first sample in a and in b
     coprime = math.gcd(z1, z2) == 1
@@ -273,15 +309,16 @@ def hunting_maximum(A: np.ndarray, B: np.ndarray, teeth_pinion: int, teeth_gear:
     meets[q % z1, q % z2] = True  # all pairs when z1, z2 are coprime
     best = np.empty(s)
     chunk = min(s, CHUNK_ROWS)
-    spec_a = np.zeros((chunk, na // 2 + 1), dtype=complex)
-    spec_b = np.zeros((chunk, nb // 2 + 1), dtype=complex)
-    out_a, out_b = np.empty((chunk, na)), np.empty((chunk, nb))
+    spec_a = np.zeros((chunk, na // 2 + 1), dtype=SAMPLE_PRECISION)
+    spec_b = np.zeros((chunk, nb // 2 + 1), dtype=SAMPLE_PRECISION)
+    real = np.finfo(SAMPLE_PRECISION).dtype
+    out_a, out_b = np.empty((chunk, na), dtype=real), np.empty((chunk, nb), dtype=real)
     parts = (_Part(A.shape[1], 2 * np.pi / z1, chunk), _Part(B.shape[1], 2 * np.pi / z2, chunk))
     around = np.arange(-2, 3)[:, None]  # the quartic's samples n - 2 .. n + 2
 
     def near(a, b, r, n):  # f at samples n - 2 .. n + 2 of rows r: (5, c); L t = 0 mod z t
         m = n[None, :] + around
-        return a.ravel()[r * na + m % na] + b.ravel()[r * nb + m % nb]
+        return (a.ravel()[r * na + m % na] + b.ravel()[r * nb + m % nb]).astype(float)
 
     others = []
     for i in range(0, s, CHUNK_ROWS):
@@ -289,7 +326,7 @@ def hunting_maximum(A: np.ndarray, B: np.ndarray, teeth_pinion: int, teeth_gear:
         b = _samples(B[i:i + CHUNK_ROWS], nb, spec_b, out_b)
         m = a.shape[0]
         a3, b3 = a.reshape(m, z1, t), b.reshape(m, z2, t)
-        upper = a3.max(axis=1) + b3.max(axis=1)  # U_k
+        upper = _cycle_maximum(a3) + _cycle_maximum(b3)  # U_k
         rows = np.arange(m)
         k0 = np.argmax(upper, axis=1)
         if coprime:  # the best sample pairs the best pinion and gear samples at phase k0
@@ -298,10 +335,9 @@ def hunting_maximum(A: np.ndarray, B: np.ndarray, teeth_pinion: int, teeth_gear:
             q0 = np.argmax(a[rows[:, None], qa + k0[:, None]]
                            + b[rows[:, None], qb + k0[:, None]], axis=1)
         n0 = q0 * t + k0
-        f = near(a, b, rows, n0)
-        u0, _ = _quartic_crest(f, remainder[i:i + m])
-        lead = np.maximum(f[2], _refine(A[i:i + m], B[i:i + m], parts, t, n0, u0,
-                                        moments[i:i + m]))
+        u0, _ = _quartic_crest(near(a, b, rows, n0), remainder[i:i + m])
+        # the lead: a value f reaches (refined in double precision; a rounded sample is not)
+        lead = _refine(A[i:i + m], B[i:i + m], parts, t, n0, u0, moments[i:i + m])
         best[i:i + m] = lead
         low = lead - cell[i:i + m]
         # the phases k that can hold a sample within the bound of the lead, and at each the
@@ -318,6 +354,8 @@ def hunting_maximum(A: np.ndarray, B: np.ndarray, teeth_pinion: int, teeth_gear:
         r = pr[ph]
         n = crt[ii, jj] * t + pk[ph]
         f = near(a, b, r, n)
+        # a sampled crest of the rounded samples: where the exact ones peak between two
+        # nearly equal samples, one of the two is a crest here, and either's ceiling spans it
         crest = (f[2] >= f[1]) & (f[2] >= f[3]) & (n != n0[r])
         # the parabola's ceiling (its vertex plus the quadratic's remainder) first: cheap, it
         # settles most crests; the quartic's (tighter) for the rest
