@@ -198,6 +198,8 @@ def test_two_scenarios_with_one_name_do_not_overwrite(tmp_path, seed):
         (note,) = [n for n in review(f).notes if n.startswith("run ")]
         digest = f.stem.rsplit("-", 1)[1]
         assert note.startswith(f"run {digest}: hypoid-mbs kv ") and "points = 30" in note
+        # in words only what was set: a default beside an option replacing it would mislead
+        assert note.endswith("(points = 30; other options at their defaults)")
         heavy_run = review(f).static_mesh_force_n == forces[1]
         assert (str(heavy) in note) == heavy_run and ("builtin:seed" in note) != heavy_run
 

@@ -153,6 +153,17 @@ def recording_options(fn: Callable) -> Callable:
     return wrapper
 
 
+def _given(ctx, name: str) -> bool:
+    """Whether option ``name`` was set by the user (command line or environment), not left at
+    its default; outside a click context (a direct call) every option counts as given."""
+    from click.core import ParameterSource
+
+    if ctx is None:
+        return True
+    return ctx.get_parameter_source(name) not in (ParameterSource.DEFAULT,
+                                                  ParameterSource.DEFAULT_MAP, None)
+
+
 # options that only choose where results go, not what they are
 OUTPUT_ONLY = frozenset({"json_out", "as_json", "csv_file", "csv_path", "plot_file"})
 
@@ -168,8 +179,13 @@ def _run_tag(function_name: str, kwargs: dict) -> dict:
     options = {k: v for k, v in kwargs.items() if k != "scenario" and k not in OUTPUT_ONLY}
     s = load_scenario(kwargs["scenario"])
     tag = run_digest(s, command, options)
-    words = ", ".join(f"{k} = {v}" for k, v in sorted(options.items()) if v not in (None, False))
-    run = f"run {tag}: hypoid-mbs {command} {s.source}" + (f" ({words})" if words else "")
+    # in words, the options the user set: a default another option replaces (--kind beside
+    # --profile) would read as if it had run; the digest still covers every option
+    given = {k: v for k, v in options.items() if _given(ctx, k)}
+    words = ", ".join(f"{k} = {v}" for k, v in sorted(given.items()) if v not in (None, False))
+    if len(given) < len(options):
+        words += ("; " if words else "") + "other options at their defaults"
+    run = f"run {tag}: hypoid-mbs {command} {s.source} ({words})"
     return {"tag": tag, "run": run}
 
 
