@@ -300,6 +300,17 @@ MUTATIONS: tuple[Mutation, ...] = (
       "drawn pitch deviations scaled to f_ptT only (most 41-tooth draws then exceed F_pT)",
       ("tests/test_pitch_tolerances.py::"
        "test_uniform_single_pitch_draws_are_not_gears_of_the_grade_but_ours_are",)),
+    M("hunting_rounding_bound_too_small", "hypoid_mbs/studies/hunting_maximum.py",
+      "ROUNDING_FACTOR = 8.0", "ROUNDING_FACTOR = 0.001",
+      "the single-precision samples' rounding bound below the FFT's actual error",
+      ("tests/test_tolerance_hunting_bounds.py::"
+       "test_single_precision_samples_stay_within_their_rounding_bound",)),
+    M("hunting_cycle_maximum_drops_odd_cycle", "hypoid_mbs/studies/hunting_maximum.py",
+      "            np.maximum(y[:, :1], x[:, 2 * half:], out=y[:, :1])\n",
+      "            pass\n",
+      "the per-phase bound U_k leaves out a part's last cycle (41 gear cycles: odd)",
+      ("tests/test_tolerance_rotation_orders.py::"
+       "test_hunting_maximum_equals_the_full_series_maximum",)),
     M("tolerance_grid_without_resonances", "hypoid_mbs/studies/tolerance.py",
       "    return np.union1d(n, extra[near])", "    return n",
       "tolerance Monte Carlo on the user's coarse grid alone (steps over the resonance peaks)",
