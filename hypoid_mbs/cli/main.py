@@ -46,6 +46,7 @@ LAZY_COMMANDS = {
     "study": "hypoid_mbs.cli.study:study",
     "tolerance": "hypoid_mbs.cli.study:tolerance",
     "worker": "hypoid_mbs.cli.worker:worker",
+    "scheduler": "hypoid_mbs.cli.worker:scheduler",
     "sixdof": "hypoid_mbs.cli.sixdof:sixdof",
 }
 
@@ -94,6 +95,9 @@ SHORT_HELP = {
               "(tcp://HOST:PORT): one single-threaded worker process per core, each with one "
               "BLAS thread and without the glibc trim threshold the nanny would set (it costs "
               "the stacked solver 1.8x), the environment of the local cluster.",
+    "scheduler": "Start a Dask scheduler for studies (it prints its address, tcp://HOST:8786), "
+                 "with the clocked housekeeping of `hypoid-mbs worker` slowed (Dask's 20 ms "
+                 "event-loop tick costs a scheduler ~2 % of a core, idle or not).",
     "sixdof": "Six-DOF members on their bearings (a scenario with [layout]): bearing loads, "
               "whirl, Kv, bearing forces per bearing, misalignment at the mesh and DTE, and a "
               "recording.",

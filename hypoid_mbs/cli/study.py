@@ -6,7 +6,7 @@ import sys
 
 import click
 
-from hypoid_mbs.studies.runner import DEFAULT_BATCH
+from hypoid_mbs.studies.runner import BATCHES_PER_STUDY, MAX_BATCH, MIN_BATCH
 
 
 def _progress(p) -> None:
@@ -22,10 +22,11 @@ def _progress(p) -> None:
                    "cluster of one worker per core); 'serial' runs in this process.")
 @click.option("--workers", type=click.IntRange(1, 1024), default=None,
               help="Worker processes of the local cluster (default: the cores).")
-@click.option("--batch-size", type=click.IntRange(1, 100000), default=DEFAULT_BATCH,
-              show_default=True,
-              help="Variants per Dask task (and per Parquet part).")
-def study(study_file: str, scheduler: str | None, workers: int | None, batch_size: int) -> None:
+@click.option("--batch-size", type=click.IntRange(1, 100000), default=None,
+              help="Variants per Dask task (and per Parquet part); default: the study's "
+                   f"variants / {BATCHES_PER_STUDY}, from {MIN_BATCH} to {MAX_BATCH}.")
+def study(study_file: str, scheduler: str | None, workers: int | None,
+          batch_size: int | None) -> None:
     """Run the study's variants; one row per variant in logs/<study>/results.parquet, and a
     summary of each output.
 

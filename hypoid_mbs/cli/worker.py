@@ -1,5 +1,6 @@
-"""``hypoid-mbs worker SCHEDULER_ADDRESS``: Dask workers for studies, set up as the local
-cluster's are (:func:`hypoid_mbs.studies.runner.worker_environment`)."""
+"""``hypoid-mbs worker SCHEDULER_ADDRESS`` and ``hypoid-mbs scheduler``: the Dask processes of
+a study cluster, set up as the local cluster's are
+(:func:`hypoid_mbs.studies.runner.worker_environment`)."""
 
 from __future__ import annotations
 
@@ -31,3 +32,19 @@ def worker(scheduler_address: str, nworkers: int | None, dask_options: tuple[str
             *dask_options]
     with worker_environment():
         dask_worker.main(args, prog_name="hypoid-mbs worker")
+
+
+@click.command(context_settings={"ignore_unknown_options": True})
+@click.argument("dask_options", nargs=-1, type=click.UNPROCESSED)
+def scheduler(dask_options: tuple[str, ...]) -> None:
+    """Start a Dask scheduler for studies (it prints its address, tcp://HOST:8786), with the
+    clocked housekeeping of `hypoid-mbs worker` slowed (Dask's 20 ms event-loop tick costs a
+    scheduler ~2 % of a core, idle or not). Runs until stopped (Ctrl-C); further options
+    (after --) go to `dask scheduler`."""
+    import dask
+    from distributed.cli.dask_scheduler import main as dask_scheduler
+
+    from hypoid_mbs.studies.runner import HOUSEKEEPING
+
+    with dask.config.set(HOUSEKEEPING):
+        dask_scheduler.main(["--no-dashboard", *dask_options], prog_name="hypoid-mbs scheduler")

@@ -2,8 +2,9 @@
 
 A directory of Parquet files is one dataset for pyarrow, pandas (``read_parquet(dir)``),
 polars (``scan_parquet(dir + "/*.parquet")``) and DuckDB (``read_parquet('dir/*.parquet')``).
-Each batch of variants is one part, written to a temporary name and renamed when complete, so
-an interrupted study leaves only whole parts; a rerun reads the variant indices present and
+Each batch of variants is one part, encoded where the batch ran (:func:`encode_part`), written
+to a temporary name and renamed when complete (:func:`write_part`), so an interrupted study
+leaves only whole parts; a rerun reads the variant indices present and
 skips them. One row per variant: study digest, variant index, seed, inputs (study-file
 units), outputs, status, message and the project version.
 
@@ -91,12 +92,21 @@ def prepare(study: Study, logs: Path) -> tuple[Path, set[int], str | None]:
     return path, done, note
 
 
-def write_part(path: Path, table: pa.Table) -> Path:
-    """One batch as one part file (temporary name, renamed when complete)."""
-    first = table.column("variant")[0].as_py()
+def encode_part(table: pa.Table) -> bytes:
+    """A batch's rows as the bytes of its Parquet part file. Encoded where the batch ran: the
+    client then only writes bytes (the Parquet encoding was ~1.3 ms of its CPU per part, and
+    the client shares the cores with the workers)."""
+    sink = pa.BufferOutputStream()
+    pq.write_table(table, sink)
+    return sink.getvalue().to_pybytes()
+
+
+def write_part(path: Path, first: int, data: bytes) -> Path:
+    """One batch's encoded part (:func:`encode_part`) as the file of its first variant
+    (temporary name, renamed when complete)."""
     target = path / f"part-{first:09d}.parquet"
     tmp = target.with_name(target.name + f".{os.getpid()}.partial")
-    pq.write_table(table, tmp)
+    tmp.write_bytes(data)
     os.replace(tmp, target)
     return target
 

@@ -1,10 +1,11 @@
 """Run a study's variants in batches: serially, on a local Dask cluster, or on a scheduler.
 
 Variants are cut into batches of consecutive indices (one Dask task each, so scheduling costs
-little against the solves); each finished batch is appended to the Parquet dataset as it
-arrives. A rerun skips the variants already present, so an interrupted study finishes with
-exactly the rows of an uninterrupted one: each variant's values and seed depend only on the
-study and its index, never on the worker, the batch or the order.
+little against the solves; :func:`default_batch_size`); each finished batch comes back as its
+encoded Parquet part and is added to the dataset as it arrives. A rerun skips the variants
+already present, so an interrupted study finishes with exactly the rows of an uninterrupted
+one: each variant's values and seed depend only on the study and its index, never on the
+worker, the batch or the order.
 
 Faults: a worker lost mid-run (killed, its machine gone) costs only its batches, which Dask
 runs again elsewhere (counted from the scheduler's ``remove-worker`` events, reported as
@@ -37,7 +38,17 @@ from hypoid_mbs.studies.sampling import design_values, variant_seed
 from hypoid_mbs.studies.study_file import Study
 from hypoid_mbs.studies.variants import OK, evaluate_batch
 
-DEFAULT_BATCH = 64  # variants per task and per stacked solve (smaller stacks cost more per variant)
+# Variants per task, per stacked solve and per Parquet part, by default (default_batch_size):
+# a study's size / BATCHES_PER_STUDY, within [MIN_BATCH, MAX_BATCH]. Measured on the seed study
+# (1000 speeds; an external scheduler and 2 workers on 2 cores): the client spends ~7 ms and
+# the scheduler ~5 ms of CPU per task whatever its size, 110 and 120 us per variant in
+# batches of 64, 31 and 34 us in batches of 256, and that CPU is taken from the workers when
+# they have all the cores. Stacks of 64 to 256 solve at the same CPU per variant (32: 15 %
+# more); a stack of 256 peaks at ~230 MiB in its worker (64: ~200 MiB).
+MIN_BATCH = 64
+MAX_BATCH = 256
+BATCHES_PER_STUDY = 16  # at least this many tasks (where MIN_BATCH allows): work for every
+# worker of a small cluster until the end of the study
 SCHEDULER_ENV = "DASK_SCHEDULER_ADDRESS"
 CONNECT_TIMEOUT_S = 10
 # Batches in flight per worker thread (at least MIN_IN_FLIGHT): enough that no worker waits
@@ -71,10 +82,29 @@ def run_batch(study: Study, indices: list[int], values: np.ndarray) -> list[dict
     return evaluate_batch(study, indices, values, [variant_seed(study, i) for i in indices])
 
 
-def run_batch_table(study: Study, indices: list[int], values: np.ndarray):
-    """One Dask task: :func:`run_batch` as its finished Arrow table (built in the worker, so
-    the client only writes it: the client shares the cores with the workers)."""
-    return dataset.rows_table(study, run_batch(study, indices, values))
+@dataclass(frozen=True)
+class BatchPart:
+    """A finished batch as the task returns it: its Parquet part, encoded in the worker, with
+    what the client needs to file and count it without decoding it."""
+    first: int  # the lowest variant index: the part's file name
+    rows: int
+    failed: int  # rows with a status other than ok
+    parquet: bytes
+
+
+def run_batch_part(study: Study, indices: list[int], values: np.ndarray) -> BatchPart:
+    """One Dask task: :func:`run_batch` as its encoded Parquet part (built in the worker, so
+    the client only writes bytes: the client shares the cores with the workers)."""
+    rows = run_batch(study, indices, values)
+    return BatchPart(min(indices), len(rows), sum(r["status"] != OK for r in rows),
+                     dataset.encode_part(dataset.rows_table(study, rows)))
+
+
+def default_batch_size(total: int) -> int:
+    """Variants per batch for a study of ``total`` variants: total / BATCHES_PER_STUDY within
+    [MIN_BATCH, MAX_BATCH]. A function of the study alone, not of the cluster, so a rerun
+    anywhere cuts the same batches (every variant in the company it had)."""
+    return min(MAX_BATCH, max(MIN_BATCH, -(-total // BATCHES_PER_STUDY)))
 
 
 def _batches(total: int, done: set[int], size: int) -> list[list[int]]:
@@ -107,20 +137,36 @@ def _client(scheduler: str | None, workers: int | None):
     return Client(cluster), cluster
 
 
+# Dask's clocked housekeeping, slowed for study processes. Measured idle on 2 cores (a
+# scheduler, 2 nannies and their 2 workers): 118 ms of CPU per second with Dask's defaults
+# (49 ms/s with only the event-loop health tick, every 20 ms in each process, slowed), 24 ms/s
+# with these: CPU the workers get back when they have all the cores. The tick only feeds the
+# "event loop unresponsive" warning (after 3 s); the system monitor a dashboard's plots; the
+# memory monitor checks the pause/terminate thresholds, which a study's bounded batches stay
+# far from.
+HOUSEKEEPING = {
+    "distributed.admin.tick.interval": "200ms",  # Dask: 20ms
+    "distributed.admin.system-monitor.interval": "5s",  # Dask: 500ms
+    "distributed.worker.memory.monitor-interval": "1s",  # Dask: 100ms
+}
+
+
 def worker_environment():
     """Dask config for a local cluster's workers: the nannies' default environment less
     MALLOC_TRIM_THRESHOLD_ (65536 by default). Setting it fixes glibc's mmap threshold, so
     every array of more than 128 KiB is mapped and unmapped afresh: the stacked solver then
     runs 1.8x slower per CPU second (measured: 630 against 1115 variants/s). The BLAS thread
     counts of 1 are kept. The workers' statistical profiler (a stack sample every 10 ms, for
-    a dashboard the local cluster does not serve) is off."""
+    a dashboard the local cluster does not serve) is off, and the housekeeping that runs on
+    a clock whatever the load is slowed (:data:`HOUSEKEEPING`)."""
     import dask
     import distributed  # noqa: F401  (its config defaults are registered on import)
 
     env = dask.config.get("distributed.nanny.pre-spawn-environ", {})
     return dask.config.set({"distributed.nanny.pre-spawn-environ": {
         k: v for k, v in env.items() if k != "MALLOC_TRIM_THRESHOLD_"},
-        "distributed.worker.profile.enabled": False})
+        "distributed.worker.profile.enabled": False, **HOUSEKEEPING})
+
 
 
 def _retried(client, keys: set) -> int:
@@ -144,11 +190,12 @@ def _retried(client, keys: set) -> int:
 
 
 def run_study(study: Study, logs: str | Path, *, scheduler: str | None = None,
-              workers: int | None = None, batch_size: int = DEFAULT_BATCH,
+              workers: int | None = None, batch_size: int | None = None,
               on_batch: Callable[[Progress], None] | None = None) -> StudyRun:
     """Run (or resume) ``study``; results under ``logs/<study>/results.parquet``. Refused
     while another run holds the study's directory; an unwritable directory is an
-    OutputError after the rows already saved."""
+    OutputError after the rows already saved. ``batch_size`` None: :func:`default_batch_size`
+    of the study's variants."""
     start = time.perf_counter()
     logs = Path(logs)
     with study_lock(logs / study.name, study.name, study.source) as lock:
@@ -159,14 +206,14 @@ def _run_locked(study, logs, lock, start, scheduler, workers, batch_size, on_bat
     values = design_values(study)
     path, done, note = dataset.prepare(study, logs)
     total = values.shape[0]
-    batches = _batches(total, done, batch_size)
+    batches = _batches(total, done, batch_size or default_batch_size(total))
     computed = failed = 0
     retried = None
 
-    def arrived(table) -> None:
+    def arrived(part: BatchPart) -> None:
         nonlocal computed, failed
         try:
-            dataset.write_part(path, table)
+            dataset.write_part(path, part.first, part.parquet)
         except OSError as exc:
             saved = len(done) + computed
             raise OutputError(
@@ -174,8 +221,8 @@ def _run_locked(study, logs, lock, start, scheduler, workers, batch_size, on_bat
                 f"({exc.strerror or exc}): {saved} of {total} rows are saved there; run the "
                 "study again when it is writable to compute the other "
                 f"{total - saved}") from None
-        computed += table.num_rows
-        failed += sum(st != OK for st in table.column("status").to_pylist())
+        computed += part.rows
+        failed += part.failed
         if on_batch is not None:
             wall = time.perf_counter() - start
             rate = computed / wall if wall > 0 else 0.0
@@ -185,7 +232,7 @@ def _run_locked(study, logs, lock, start, scheduler, workers, batch_size, on_bat
 
     if scheduler == "serial":
         for b in batches:
-            arrived(run_batch_table(study, b, values[b]))
+            arrived(run_batch_part(study, b, values[b]))
     elif batches:
         from dask.distributed import as_completed
 
@@ -205,7 +252,7 @@ def _run_locked(study, logs, lock, start, scheduler, workers, batch_size, on_bat
             flight: set = set()
 
             def submit(b: list[int]):
-                fut = client.submit(run_batch_table, remote_study, b, values[b], pure=False)
+                fut = client.submit(run_batch_part, remote_study, b, values[b], pure=False)
                 keys.add(fut.key)
                 flight.add(fut)
                 return fut
@@ -217,10 +264,10 @@ def _run_locked(study, logs, lock, start, scheduler, workers, batch_size, on_bat
             running = as_completed([submit(b) for b in itertools.islice(pending, window)])
             try:
                 for fut in running:
-                    table = fut.result()
+                    part = fut.result()
                     flight.discard(fut)
                     fut.release()  # its result leaves the cluster's memory now
-                    arrived(table)
+                    arrived(part)
                     nxt = next(pending, None)
                     if nxt is not None:
                         running.add(submit(nxt))
