@@ -1,6 +1,6 @@
 """Benchmark: analytic study variants per second, serial and on Dask (1 vs 2 workers).
 
-    python benchmarks/bench_study.py [--variants 1024] [--api-variants 256] [--batch 64]
+    python benchmarks/bench_study.py [--variants 1024] [--api-variants 256] [--batch N]
                                      [--study scenarios/seed_study.toml]
 
 Each variant: its inputs set on the base scenario (range-checked), geometry, model, modes,
@@ -11,8 +11,9 @@ peaks and outputs.
    variant in a Python loop (the baseline; with its bearing factors, and without), on the
    first ``--api-variants``.
 2. The stacked solver alone (:func:`hypoid_mbs.studies.batch_kv.batch_kv`, stacks of
-   ``--batch`` variants) and the study runner in this process (``scheduler="serial"``: the
-   stacked solves plus the rows and the Parquet parts).
+   ``--batch`` variants, by default the study command's batch size for ``--variants``) and
+   the study runner in this process (``scheduler="serial"``: the stacked solves plus the
+   rows and the Parquet parts).
 3. The study runner on a LocalCluster of 1 and of 2 single-threaded worker processes
    (cluster start-up not timed: the clusters are started first and passed by address; the
    workers' nannies set the BLAS thread counts to 1).
@@ -42,7 +43,7 @@ import hypoid_mbs as hm  # noqa: E402
 from hypoid_mbs.studies.batch_kv import batch_kv  # noqa: E402
 from hypoid_mbs.studies.inputs import set_inputs  # noqa: E402
 from hypoid_mbs.studies.runner import (  # noqa: E402
-    DEFAULT_BATCH,
+    default_batch_size,
     run_study,
     worker_environment,
 )
@@ -99,8 +100,9 @@ def main() -> None:
     ap.add_argument("--variants", type=int, default=1024)
     ap.add_argument("--api-variants", type=int, default=256)
     ap.add_argument("--study", default=str(ROOT / "scenarios" / "seed_study.toml"))
-    ap.add_argument("--batch", type=int, default=DEFAULT_BATCH)
+    ap.add_argument("--batch", type=int, default=None, help="default: the study command's")
     args = ap.parse_args()
+    args.batch = args.batch or default_batch_size(args.variants)
     import dataclasses
 
     from dask.distributed import LocalCluster

@@ -33,7 +33,7 @@ import dataclasses  # noqa: E402
 import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
-from hypoid_mbs.studies.runner import DEFAULT_BATCH  # noqa: E402
+from hypoid_mbs.studies.runner import default_batch_size  # noqa: E402
 from hypoid_mbs.studies.sampling import design_values  # noqa: E402
 from hypoid_mbs.studies.study_file import load_study  # noqa: E402
 from hypoid_mbs.studies.variants import evaluate_batch, evaluate_variant  # noqa: E402
@@ -69,8 +69,9 @@ def main() -> None:
     ap.add_argument("--variants", type=int, default=512)
     ap.add_argument("--single-variants", type=int, default=64)
     ap.add_argument("--study", default=str(ROOT / "scenarios" / "seed_study.toml"))
-    ap.add_argument("--batch", type=int, default=DEFAULT_BATCH)
+    ap.add_argument("--batch", type=int, default=None, help="default: the study command's")
     args = ap.parse_args()
+    args.batch = args.batch or default_batch_size(args.variants)
     base = dataclasses.replace(load_study(args.study), samples=args.variants)
     study = with_outputs(base, tuple(n for n in base.outputs if n not in BEARINGS) + BEARINGS)
     plain = with_outputs(base, tuple(n for n in base.outputs if n not in BEARINGS))
