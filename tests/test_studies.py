@@ -70,6 +70,8 @@ def test_serial_rows_inputs_refusals_and_physics(tmp_path):
     assert list(t["variant"]) == list(range(24))
     refused = t["damping.mesh_damping_ratio"] >= 1.0
     assert refused.any() and (~refused).any()
+    # counted where each batch ran, before its part was encoded: the file's rows agree
+    assert run.computed == 24 and run.failed == refused.sum()
     assert (t.loc[refused, "status"] == "input refused").all()
     assert t.loc[refused, "message"].str.contains("mesh_damping_ratio").all()
     assert t.loc[refused, "max_kv"].isna().all()
@@ -119,6 +121,22 @@ def test_dask_interrupted_rerun_equals_serial(tmp_path):
     b = read_results(rerun.path).to_pandas()
     import pandas.testing as pdt
     pdt.assert_frame_equal(a, b, check_exact=True)
+
+
+@pytest.mark.parametrize("total", [1, 63, 64, 256, 1000, 1024, 2048, 4095, 4096, 100_000])
+def test_default_batches_are_few_but_enough(total):
+    """The default batch size: at least 16 batches where batches of 64 allow it (work for
+    every worker of a small cluster until the end), stacks of 64 to 256 (the client's and the
+    scheduler's cost is per task; a stack's memory grows with it), 256 for a study of 16
+    such batches or more, and the batches cover the study's variants once, in order."""
+    from hypoid_mbs.studies.runner import _batches, default_batch_size
+
+    size = default_batch_size(total)
+    batches = _batches(total, set(), size)
+    assert 64 <= size <= 256
+    assert len(batches) >= min(16, math.ceil(total / 64))
+    assert size == 256 or total < 16 * 256
+    assert [i for b in batches for i in b] == list(range(total))
 
 
 def test_changed_study_moves_old_rows_aside(tmp_path):
@@ -182,9 +200,11 @@ def test_a_failed_solve_is_a_row(tmp_path, monkeypatch):
     monkeypatch.setattr(batch, "batch_kv", broken)
     monkeypatch.setattr(variants, "_outputs", sometimes)
     s = study_from_dict(_copy(SMALL))
-    t = read_results(run_study(s, tmp_path, scheduler="serial", batch_size=6).path).to_pandas()
+    run = run_study(s, tmp_path, scheduler="serial", batch_size=6)
+    t = read_results(run.path).to_pandas()
     assert len(t) == 24
     failed = t["status"] == "solver error"
+    assert run.failed == (t["status"] != "ok").sum()
     expected = (t["stiffness.mean_mesh_stiffness_n_per_m"] > 2.8e8) & (
         t["damping.mesh_damping_ratio"] < 1.0)
     assert failed.any() and (failed == expected).all()

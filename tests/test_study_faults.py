@@ -1,10 +1,10 @@
 """Studies that survive faults, each fault dealt by a signal or by the file system, not by an
-exception raised in the test (issue 23 item 5), and the ``hypoid-mbs worker`` command they run
-on (item 6).
+exception raised in the test (issue 23 item 5), and the ``hypoid-mbs worker`` and
+``hypoid-mbs scheduler`` commands they run on (item 6).
 
-A loopback cluster as a user would run one: ``dask scheduler`` and two ``hypoid-mbs worker
-ADDRESS --nworkers 1`` processes (so a single worker process can be killed). The study runs as
-``hypoid-mbs study FILE --scheduler ADDRESS`` in a child process. The reference for every
+A loopback cluster as a user would run one: ``hypoid-mbs scheduler`` and two ``hypoid-mbs
+worker ADDRESS --nworkers 1`` processes (so a single worker process can be killed). The study
+runs as ``hypoid-mbs study FILE --scheduler ADDRESS`` in a child process. The reference for every
 fault is an uninterrupted serial run of the same study in this process: rows equal row for
 row, to the bit (a variant's values and seed depend only on the study and its index, and the
 batches are fixed index ranges, so every variant is solved in the same company).
@@ -99,14 +99,15 @@ def reference(study_file, tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def cluster(tmp_path_factory):
-    """A scheduler on 127.0.0.1 and two ``hypoid-mbs worker`` commands of one process each."""
+    """``hypoid-mbs scheduler`` on 127.0.0.1 and two ``hypoid-mbs worker`` commands of one
+    process each."""
     from dask.distributed import Client
 
     d = tmp_path_factory.mktemp("cluster")
     info = d / "scheduler.json"
     procs = [subprocess.Popen(
-        [sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1",
-         "--port", "0", "--no-dashboard", "--scheduler-file", str(info)],
+        [sys.executable, "-m", "hypoid_mbs.cli.main", "scheduler", "--host", "127.0.0.1",
+         "--port", "0", "--scheduler-file", str(info)],
         env=_env(), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
         start_new_session=True)]
     try:
@@ -163,8 +164,9 @@ def _rows(logs: Path):
 def test_worker_command_sets_up_the_solver_environment(cluster, study_file, reference,
                                                        tmp_path):
     """Item 6: ``hypoid-mbs worker`` processes carry the local cluster's environment (no
-    MALLOC_TRIM_THRESHOLD_, one BLAS thread, no profiler) and run a study to the rows of the
-    serial run (which the LocalCluster's equal: tests/test_studies.py)."""
+    MALLOC_TRIM_THRESHOLD_, one BLAS thread, no profiler, the clocked housekeeping slowed, as
+    on ``hypoid-mbs scheduler``) and run a study to the rows of the serial run (which the
+    LocalCluster's equal: tests/test_studies.py)."""
     address, client = cluster
     seen = client.run(lambda: (os.environ.get("MALLOC_TRIM_THRESHOLD_"),
                                os.environ.get("OPENBLAS_NUM_THREADS"),
@@ -174,6 +176,27 @@ def test_worker_command_sets_up_the_solver_environment(cluster, study_file, refe
     assert set(client.run(lambda: dask.config.get("distributed.worker.profile.enabled"))
                .values()) == {False}
     assert all(w["nthreads"] == 1 for w in client.scheduler_info()["workers"].values())
+    # Dask's clocked housekeeping runs slower than its defaults in the live processes (the
+    # nannies' too: the worker processes get their config from them), the scheduler's
+    # event-loop tick as well (hypoid-mbs scheduler)
+    from dask.utils import parse_timedelta
+
+    from hypoid_mbs.studies.runner import HOUSEKEEPING
+
+    def ms(key: str) -> float:
+        return 1000 * parse_timedelta(HOUSEKEEPING[key])
+
+    tick, monitor = "distributed.admin.tick.interval", "distributed.admin.system-monitor.interval"
+    memory = "distributed.worker.memory.monitor-interval"
+    defaults = {k: 1000 * parse_timedelta(dask.config.get(k)) for k in (tick, monitor, memory)}
+    assert all(ms(k) > defaults[k] for k in defaults)  # this test process: Dask's defaults
+    clocks = client.run(lambda dask_worker: {
+        name: pc.callback_time for name, pc in dask_worker.periodic_callbacks.items()})
+    assert all((c["tick"], c["monitor"], c["memory_monitor"]) == (ms(tick), ms(monitor),
+                                                                  ms(memory))
+               for c in clocks.values()), clocks
+    assert client.run_on_scheduler(
+        lambda dask_scheduler: dask_scheduler.periodic_callbacks["tick"].callback_time) == ms(tick)
     code, out, err = _finish(_start(study_file, address, tmp_path))
     assert code == 0, err
     pdt.assert_frame_equal(_rows(tmp_path), reference, check_exact=True)
