@@ -92,9 +92,11 @@ class BatchPart:
     parquet: bytes
 
 
-def run_batch_part(study: Study, indices: list[int], values: np.ndarray) -> BatchPart:
+def run_batch_part(study: Study, indices, values: np.ndarray) -> BatchPart:
     """One Dask task: :func:`run_batch` as its encoded Parquet part (built in the worker, so
-    the client only writes bytes: the client shares the cores with the workers)."""
+    the client only writes bytes: the client shares the cores with the workers). ``indices``
+    a list or an integer array (as submitted: Dask walks a list's every item)."""
+    indices = [int(i) for i in indices]
     rows = run_batch(study, indices, values)
     return BatchPart(min(indices), len(rows), sum(r["status"] != OK for r in rows),
                      dataset.encode_part(dataset.rows_table(study, rows)))
@@ -252,7 +254,8 @@ def _run_locked(study, logs, lock, start, scheduler, workers, batch_size, on_bat
             flight: set = set()
 
             def submit(b: list[int]):
-                fut = client.submit(run_batch_part, remote_study, b, values[b], pure=False)
+                fut = client.submit(run_batch_part, remote_study, np.asarray(b), values[b],
+                                    pure=False)
                 keys.add(fut.key)
                 flight.add(fut)
                 return fut
