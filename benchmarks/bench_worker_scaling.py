@@ -1,7 +1,7 @@
 """Benchmark: a study on an external cluster started as a user starts one, 1 worker against 2.
 
-    python benchmarks/bench_worker_scaling.py [--variants 8192] [--repeats 5] [--batch N]
-                                              [--study scenarios/seed_study.toml]
+    PYTHONPATH=. python benchmarks/bench_worker_scaling.py [--variants 8192] [--repeats 5]
+                                             [--batch N] [--study scenarios/seed_study.toml]
 
 Per repeat and per worker count, a fresh ``hypoid-mbs scheduler`` on 127.0.0.1 and the
 README's ``hypoid-mbs worker ADDRESS --nworkers N`` (one single-threaded worker process per
@@ -17,9 +17,11 @@ client; the scheduler; the nannies, i.e. the ``hypoid-mbs worker`` process; the 
 the workers' CPU seconds per wall second. The CPU figures are what the cluster's own
 processes cost and hold on a loaded machine too; the wall-clock speed-up does not (this VM's
 CPU speed moved up to 1.7x between consecutive runs, and other load takes cores). Then the
-spread of the speed-up 2 / 1 workers over the repeats (min, median, max) against the target
->= 1.8x: on 2 cores the client, the scheduler and the nannies share the cores with the two
-workers, so 2x is not reachable.
+spread over the repeats (min, median, max) of the speed-up 2 / 1 workers against the target
+>= 1.8x, and of the CPU seconds per second the two workers got against the one: the speed-up
+at the same CPU speed, which the wall-clock ratio measures only when the machine's speed held
+still (on 2 cores the client, the scheduler and the nannies share the cores with the two
+workers, so 2x is not reachable).
 """
 
 from __future__ import annotations
@@ -152,13 +154,15 @@ def main() -> None:
     print(f"{a.variants} variants of {Path(a.study).name}, {study.speeds[2]} speeds each, "
           f"batches of {batch}; load average {os.getloadavg()[0]:.2f} on "
           f"{os.cpu_count()} cores")
-    ratios, runs = [], []
+    ratios, cores, runs = [], [], []
     for r in range(a.repeats):
         order = (1, 2) if r % 2 == 0 else (2, 1)
         pair = {w: timed_run(study, w, batch) for w in order}
         runs += pair.values()
         ratios.append(pair[1].wall_s / pair[2].wall_s)
-        print(f"repeat {r + 1}: speed-up {ratios[-1]:.2f}x (load {os.getloadavg()[0]:.2f})")
+        cores.append(pair[2].worker_cores / pair[1].worker_cores)
+        print(f"repeat {r + 1}: speed-up {ratios[-1]:.2f}x, worker CPU s per s 2 / 1 "
+              f"{cores[-1]:.2f} (load {os.getloadavg()[0]:.2f})")
         for w in (1, 2):
             print("  " + _line(pair[w], a.variants))
     for w in (1, 2):
@@ -166,10 +170,13 @@ def main() -> None:
         med = {k: statistics.median(x.cpu_us[k] for x in mine) for k in PROCESSES}
         print(f"median CPU us per variant, {w} worker{'s' if w > 1 else ' '}: "
               + ", ".join(f"{k} {med[k]:.0f}" for k in PROCESSES))
-    print(f"speed-up 2 / 1 workers over {a.repeats} repeats: min {min(ratios):.2f}, median "
-          f"{statistics.median(ratios):.2f}, max {max(ratios):.2f} (target >= {TARGET}x: "
-          f"{'met' if statistics.median(ratios) >= TARGET else 'NOT met'} by the median); "
-          f"load average {os.getloadavg()[0]:.2f} at the end")
+    def spread(x: list[float]) -> str:
+        return f"min {min(x):.2f}, median {statistics.median(x):.2f}, max {max(x):.2f}"
+
+    print(f"over {a.repeats} repeats: speed-up 2 / 1 workers {spread(ratios)} (target >= "
+          f"{TARGET}x: {'met' if statistics.median(ratios) >= TARGET else 'NOT met'} by the "
+          f"median); worker CPU s per s 2 / 1 (the speed-up at equal CPU speed) {spread(cores)}"
+          f"; load average {os.getloadavg()[0]:.2f} at the end")
 
 
 if __name__ == "__main__":
