@@ -18,8 +18,9 @@ def worker(scheduler_address: str, nworkers: int | None, dask_options: tuple[str
     """Start Dask workers for studies on this machine, connected to SCHEDULER_ADDRESS
     (tcp://HOST:PORT): one single-threaded worker process per core, each with one BLAS
     thread and without the glibc trim threshold the nanny would set (it costs the stacked
-    solver 1.8x), the environment of the local cluster. Runs until stopped (Ctrl-C); further
-    options (after --) go to `dask worker`."""
+    solver 1.8x), the environment of the local cluster; Dask's clocked housekeeping (the
+    event-loop tick, the system and memory monitors) runs slower, as on `hypoid-mbs
+    scheduler`. Runs until stopped (Ctrl-C); further options (after --) go to `dask worker`."""
     from distributed.cli.dask_worker import main as dask_worker
 
     from hypoid_mbs.studies.runner import worker_environment
