@@ -42,8 +42,9 @@ from hypoid_mbs.studies.variants import OK, evaluate_batch
 # a study's size / BATCHES_PER_STUDY, within [MIN_BATCH, MAX_BATCH]. Measured on the seed study
 # (1000 speeds; hypoid-mbs scheduler and 2 workers on 2 cores): the client and the scheduler
 # each spend ~5 ms of CPU per task whatever its size, 71 and 90 us per variant in batches of
-# 64, 22 and 29 us in batches of 256, CPU taken from the workers when they have all the cores. Stacks of 64 to 256 solve at the same CPU per variant (32: 15 %
-# more); a stack of 256 peaks at ~230 MiB in its worker (64: ~200 MiB).
+# 64, 22 and 29 us in batches of 256, CPU taken from the workers when they have all the
+# cores. Stacks of 64 to 256 solve at the same CPU per variant (32: 15 % more); a stack of 256
+# peaks at ~230 MiB in its worker (64: ~200 MiB).
 MIN_BATCH = 64
 MAX_BATCH = 256
 BATCHES_PER_STUDY = 16  # at least this many tasks (where MIN_BATCH allows): work for every
