@@ -90,6 +90,7 @@ QUARTIC_REMAINDER = math.sqrt(_U2) * (1.0 - _U2) * (4.0 - _U2) / 120.0  # 1.4187
 PARABOLA_REMAINDER = 1.0 / (9.0 * math.sqrt(3.0))  # max_{|u|<=1} |u (u^2 - 1)| / 3!
 SAMPLE_PRECISION = np.complex64  # the samples' FFTs (module docstring)
 ROUNDING_FACTOR = 8.0  # of eps (log2 N + 1) sqrt(N) sum |P_m|: a sample's rounding bound
+QUARTIC, PARABOLA = (-2, -1, 0, 1, 2), (-1, 0, 1)  # their samples about a crest
 SPREAD = 1.5  # >= the Lebesgue constants of the parabola (1.25) and the quartic (89/64)
 
 
@@ -314,10 +315,8 @@ def hunting_maximum(A: np.ndarray, B: np.ndarray, teeth_pinion: int, teeth_gear:
     real = np.finfo(SAMPLE_PRECISION).dtype
     out_a, out_b = np.empty((chunk, na), dtype=real), np.empty((chunk, nb), dtype=real)
     parts = (_Part(A.shape[1], 2 * np.pi / z1, chunk), _Part(B.shape[1], 2 * np.pi / z2, chunk))
-    around = np.arange(-2, 3)[:, None]  # the quartic's samples n - 2 .. n + 2
-
-    def near(a, b, r, n):  # f at samples n - 2 .. n + 2 of rows r: (5, c); L t = 0 mod z t
-        m = n[None, :] + around
+    def near(a, b, r, n, offsets):  # f at samples n + offsets of rows r; L t = 0 mod z t
+        m = n[None, :] + np.asarray(offsets)[:, None]
         return (a.ravel()[r * na + m % na] + b.ravel()[r * nb + m % nb]).astype(float)
 
     others = []
@@ -326,7 +325,8 @@ def hunting_maximum(A: np.ndarray, B: np.ndarray, teeth_pinion: int, teeth_gear:
         b = _samples(B[i:i + CHUNK_ROWS], nb, spec_b, out_b)
         m = a.shape[0]
         a3, b3 = a.reshape(m, z1, t), b.reshape(m, z2, t)
-        upper = _cycle_maximum(a3) + _cycle_maximum(b3)  # U_k
+        beta = _cycle_maximum(b3)
+        upper = _cycle_maximum(a3) + beta  # U_k
         rows = np.arange(m)
         k0 = np.argmax(upper, axis=1)
         if coprime:  # the best sample pairs the best pinion and gear samples at phase k0
@@ -335,7 +335,7 @@ def hunting_maximum(A: np.ndarray, B: np.ndarray, teeth_pinion: int, teeth_gear:
             q0 = np.argmax(a[rows[:, None], qa + k0[:, None]]
                            + b[rows[:, None], qb + k0[:, None]], axis=1)
         n0 = q0 * t + k0
-        u0, _ = _quartic_crest(near(a, b, rows, n0), remainder[i:i + m])
+        u0, _ = _quartic_crest(near(a, b, rows, n0, QUARTIC), remainder[i:i + m])
         # the lead: a value f reaches (refined in double precision; a rounded sample is not)
         lead = _refine(A[i:i + m], B[i:i + m], parts, t, n0, u0, moments[i:i + m])
         best[i:i + m] = lead
@@ -344,7 +344,7 @@ def hunting_maximum(A: np.ndarray, B: np.ndarray, teeth_pinion: int, teeth_gear:
         # pinion samples i and gear samples j that can (a_i + max b, then a_i + b_j reach it)
         pr, pk = np.nonzero(upper >= low[:, None])
         col_a, col_b = a3[pr, :, pk], b3[pr, :, pk]  # (phases, z1), (phases, z2)
-        pi, ii = np.nonzero(col_a >= (low[pr] - col_b.max(axis=1))[:, None])
+        pi, ii = np.nonzero(col_a >= (low[pr] - beta[pr, pk])[:, None])
         here_a = col_a[pi, ii]
         pj, jj = np.nonzero(col_b[pi] >= (low[pr[pi]] - here_a)[:, None])
         ph, ii = pi[pj], ii[pj]
@@ -353,15 +353,17 @@ def hunting_maximum(A: np.ndarray, B: np.ndarray, teeth_pinion: int, teeth_gear:
             ph, ii, jj, pj = ph[hit], ii[hit], jj[hit], pj[hit]
         r = pr[ph]
         n = crt[ii, jj] * t + pk[ph]
-        f = near(a, b, r, n)
+        f = near(a, b, r, n, PARABOLA)
         # a sampled crest of the rounded samples: where the exact ones peak between two
         # nearly equal samples, one of the two is a crest here, and either's ceiling spans it
-        crest = (f[2] >= f[1]) & (f[2] >= f[3]) & (n != n0[r])
+        crest = (f[1] >= f[0]) & (f[1] >= f[2]) & (n != n0[r])
         # the parabola's ceiling (its vertex plus the quadratic's remainder) first: cheap, it
-        # settles most crests; the quartic's (tighter) for the rest
-        crest &= _parabola_crest(f[1:4], parabola[i + r]) >= lead[r] - margin[i + r]
+        # settles most crests (~6 in 7 on the seed's draws); the quartic's (tighter, two
+        # samples more) for the rest
+        crest &= _parabola_crest(f, parabola[i + r]) >= lead[r] - margin[i + r]
         r, n, f = r[crest], n[crest], f[:, crest]
-        u, ceiling = _quartic_crest(f, remainder[i + r])
+        outer = near(a, b, r, n, (-2, 2))
+        u, ceiling = _quartic_crest(np.stack([outer[0], *f, outer[1]]), remainder[i + r])
         keep = ceiling >= lead[r] - margin[i + r]
         others.append((r[keep] + i, n[keep], u[keep], ceiling[keep]))
     rows, n, u, ceiling = (np.concatenate(v) for v in zip(*others, strict=True))
