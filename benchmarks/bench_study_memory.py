@@ -1,17 +1,19 @@
-"""Benchmark: a large study's client memory stays flat (rows streamed to Parquet batch by batch).
+"""Benchmark: a large study's client memory stays flat (rows streamed to Parquet batch by
+batch).
 
     python benchmarks/bench_study_memory.py [--small 10000] [--large 100000] [--workers 2]
-                                            [--points 200] [--batch 64]
+                                            [--points 200] [--batch N]
 
 Each size runs in its own child process (so each peak is its own): the seed study file's
 parameters with ``samples`` set to the size and ``points`` speeds, on a LocalCluster of
 ``--workers`` single-threaded workers. The runner keeps a window of batches in flight
 (``runner.IN_FLIGHT_PER_THREAD`` per worker thread) and writes each arrived batch as one
 Parquet part, so the client holds a bounded number of tasks and tables whatever the size.
-Reported: the client's peak RSS (``ru_maxrss``) for both sizes, their ratio, and the rates.
-The client's peak includes the imports and the LocalCluster's scheduler (same in both); a
-flat client is a ratio near 1, where holding every result would grow with the rows.
-"""
+Batches of the study command's default size (the study's variants / 16, within 64..256: 256
+for both sizes here) unless ``--batch`` is given. Reported: the client's peak RSS
+(``ru_maxrss``) for both sizes, their ratio, and the rates. The client's peak includes the
+imports and the LocalCluster's scheduler (same in both); a flat client is a ratio near 1,
+where holding every result would grow with the rows."""
 
 from __future__ import annotations
 
@@ -27,7 +29,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def child(size: int, workers: int, points: int, batch: int) -> None:
+def child(size: int, workers: int, points: int, batch: int | None) -> None:
     import resource
     import tomllib
 
@@ -60,11 +62,11 @@ def main() -> None:
     ap.add_argument("--large", type=int, default=100_000)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--points", type=int, default=200)
-    ap.add_argument("--batch", type=int, default=64)
+    ap.add_argument("--batch", type=int, default=0, help="0: the study command's default")
     ap.add_argument("--child", type=int, default=None, help=argparse.SUPPRESS)
     a = ap.parse_args()
     if a.child is not None:
-        child(a.child, a.workers, a.points, a.batch)
+        child(a.child, a.workers, a.points, a.batch or None)
         return
     print(f"load average before: {os.getloadavg()}")
     results = []

@@ -1,7 +1,7 @@
 """Benchmark: tolerance Monte Carlo draws per CPU second, stacked against the per-variant path.
 
     python benchmarks/bench_tolerance.py [--variants 40] [--reference 3] [--points 900]
-                                         [--grade 6] [--repeat 3]
+                                         [--grade 6] [--repeat 5]
 
 One gear set (the seed), ``--variants`` pitch-deviation draws of one grade, on the user's
 ``--points`` speeds from 500 to 6000 rpm plus the speeds that resolve the error-free mesh's
@@ -62,7 +62,7 @@ def main() -> None:
     ap.add_argument("--reference", type=int, default=3)
     ap.add_argument("--points", type=int, default=900)
     ap.add_argument("--grade", type=int, default=6)
-    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--repeat", type=int, default=5)
     args = ap.parse_args()
     s = hm.load_scenario("seed")
     n = resolving_speeds(variant_scenario(s, args.grade, None, 3, 16),

@@ -53,9 +53,10 @@ crest on the seed's grade-6 draws, 1.15 crests per row).
 
 T = 24 samples per mesh cycle (8 per period of the third mesh harmonic) and chunks of 512
 rows were the fastest of T = 24, 28, 32, 40 and 256 to 1024 rows for the seed's draws
-(alternated runs, CPU time; 32 within the noise): fewer samples leave more crests within the
-bound, more cost FFT time (the gear part's z2 T points; the prime 41 makes that transform ~2x
-slower per point than a power of two).
+(alternated runs, CPU time; 28 and 32 within the noise; re-measured with single-precision
+samples, where T = 20 and chunks of 4096 rows were slower): fewer samples leave more crests
+within the bound, more cost FFT time (the gear part's z2 T points; the prime 41 makes that
+transform ~2x slower per point than a power of two).
 
 **Single-precision samples.** The samples only choose where to look: the values the result is
 made of come from the refinement, in double precision from the phasors. So the two inverse

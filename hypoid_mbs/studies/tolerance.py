@@ -38,7 +38,7 @@ sample (any of them may hold the maximum) is refined by Newton steps on f' = 0, 
 :mod:`hypoid_mbs.solvers.analytic.periodic_extrema`.
 
 The stacked path (:func:`grade_kv`, what :func:`tolerance_monte_carlo` runs) gives the same
-Kv to round-off at 30-55 times the rate (bench_tolerance): where a draw's engaged pairs all
+Kv to round-off at 40-50 times the rate (bench_tolerance): where a draw's engaged pairs all
 carry load, its deflection is a weighted sum of its teeth's position errors, and only the
 rotation orders (153 of the seed's 1353) carry energy (:mod:`hypoid_mbs.mesh.hunting_cycle`;
 criterion: the coefficients off them below DISCARD_SHARE of sum |c_m|, else the draw is
