@@ -1,5 +1,4 @@
-"""Benchmark: a large study's client memory stays flat (rows streamed to Parquet batch by
-batch).
+"""Benchmark: a large study's client memory stays flat (rows streamed to Parquet batch by batch).
 
     python benchmarks/bench_study_memory.py [--small 10000] [--large 100000] [--workers 2]
                                             [--points 200] [--batch N]
@@ -13,7 +12,8 @@ Batches of the study command's default size (the study's variants / 16, within 6
 for both sizes here) unless ``--batch`` is given. Reported: the client's peak RSS
 (``ru_maxrss``) for both sizes, their ratio, and the rates. The client's peak includes the
 imports and the LocalCluster's scheduler (same in both); a flat client is a ratio near 1,
-where holding every result would grow with the rows."""
+where holding every result would grow with the rows.
+"""
 
 from __future__ import annotations
 
