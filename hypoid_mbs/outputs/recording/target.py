@@ -185,7 +185,7 @@ def _run_tag(function_name: str, kwargs: dict) -> dict:
     words = ", ".join(f"{k} = {v}" for k, v in sorted(given.items()) if v not in (None, False))
     if len(given) < len(options):
         words += ("; " if words else "") + "other options at their defaults"
-    run = f"run {tag}: hypoid-mbs {command} {s.source} ({words})"
+    run = f"run {tag}: hypoid-mbs {command} {s.source}" + (f" ({words})" if words else "")
     return {"tag": tag, "run": run}
 
 
