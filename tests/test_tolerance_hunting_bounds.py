@@ -129,7 +129,6 @@ def test_tied_crests_of_a_pure_mesh_harmonic():
     np.testing.assert_allclose(got, [5.0], rtol=0, atol=ACCURACY * 5.0)
 
 
-
 def test_single_precision_samples_stay_within_their_rounding_bound():
     """The samples come from single-precision inverse FFTs; every test on them gives way by
     sample_rounding(N) sum |P| (an a-priori bound from the FFT's L2 error, with a factor to
@@ -159,3 +158,12 @@ def test_single_precision_samples_stay_within_their_rounding_bound():
             assert np.all(error <= sample_rounding(n)), (n, error.max(), sample_rounding(n))
             worst = max(worst, float(error.max() / sample_rounding(n)))
     assert worst > 1e-4
+    # a ceiling from rounded samples is raised by SPREAD x the rounding: SPREAD must cover
+    # the Lebesgue constants max sum |l_i(u)| on |u| <= 1 of the parabola (nodes -1..1) and
+    # the quartic (nodes -2..2), here from their Lagrange bases on a dense grid
+    from hypoid_mbs.studies.hunting_maximum import SPREAD
+
+    u = np.linspace(-1.0, 1.0, 20001)
+    for nodes in (np.arange(-1, 2), np.arange(-2, 3)):
+        basis = [np.prod([(u - m) / (k - m) for m in nodes if m != k], axis=0) for k in nodes]
+        assert np.abs(basis).sum(axis=0).max() <= SPREAD

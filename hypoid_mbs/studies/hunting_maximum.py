@@ -68,8 +68,10 @@ Numerical Algorithms*, 2nd ed., Thm 24.2, ~5 eps log2 N of the norm, with a fact
 spare and the infinity norm bounded by the L2 norm), so a sample is kept when it is within
 that rounding of a threshold, and a ceiling built from samples is raised by the rounding
 times the interpolant's Lebesgue constant (1.25 for the parabola, 89/64 for the quartic on
-|u| <= 1: SPREAD = 1.5 covers both). For the seed's draws the rounding is ~2e-4 of sum
-|P_m|, against the sample-spacing bound M_2 h^2/8 of a few per cent: it costs no extra crests.
+|u| <= 1: SPREAD = 1.5 covers both). For the seed's grade-6 draws the rounding is 1.6e-4 of
+sum |P_m| (the measured error is ~0.4 % of that), against a sample-spacing bound M_2 h^2/8 of
+0.6-0.9 %: 2 % more candidate samples, and 0.23 crests per row refined besides the lead
+against 0.18 with exact samples (measured on 8000 rows).
 """
 
 from __future__ import annotations
@@ -316,6 +318,7 @@ def hunting_maximum(A: np.ndarray, B: np.ndarray, teeth_pinion: int, teeth_gear:
     real = np.finfo(SAMPLE_PRECISION).dtype
     out_a, out_b = np.empty((chunk, na), dtype=real), np.empty((chunk, nb), dtype=real)
     parts = (_Part(A.shape[1], 2 * np.pi / z1, chunk), _Part(B.shape[1], 2 * np.pi / z2, chunk))
+
     def near(a, b, r, n, offsets):  # f at samples n + offsets of rows r; L t = 0 mod z t
         m = n[None, :] + np.asarray(offsets)[:, None]
         return (a.ravel()[r * na + m % na] + b.ravel()[r * nb + m % nb]).astype(float)
