@@ -170,7 +170,6 @@ def worker_environment():
         "distributed.worker.profile.enabled": False, **HOUSEKEEPING})
 
 
-
 def _retried(client, keys: set) -> int:
     """How many of the tasks ``keys`` the scheduler had to run again: those a lost worker was
     processing or held the finished result of, from its ``remove-worker`` events (keys are
